@@ -1,0 +1,32 @@
+# Helper functions shared by components/, plugins/ and tests/.
+
+# servoflow_add_component(NAME [SOURCES ...] [DEPS ...])
+# A pure-maths library (Eigen + std only) at components/NAME, included as <NAME/file.hpp>.
+# Header-only when no SOURCES are given.
+function(servoflow_add_component name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  set(target servoflow_${name})
+  if(ARG_SOURCES)
+    add_library(${target} STATIC ${ARG_SOURCES})
+    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/components)
+    target_link_libraries(${target} PUBLIC Eigen3::Eigen ${ARG_DEPS})
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${PROJECT_SOURCE_DIR}/components)
+    target_link_libraries(${target} INTERFACE Eigen3::Eigen ${ARG_DEPS})
+  endif()
+  add_library(servoflow::${name} ALIAS ${target})
+endfunction()
+
+# servoflow_add_unit_test(NAME SOURCES ... DEPS ...)
+# One gtest executable; every TEST in it becomes a ctest case.
+function(servoflow_add_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARG_DEPS})
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
