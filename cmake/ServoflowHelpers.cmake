@@ -30,3 +30,24 @@ function(servoflow_add_unit_test name)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# servoflow_component_family([DEPS ...])
+# Called from components/<family>/CMakeLists.txt: every .cpp in the folder goes into
+# servoflow_<family> (header-only INTERFACE library when there is none).
+function(servoflow_component_family)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  get_filename_component(family ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  servoflow_add_component(${family} SOURCES ${sources} DEPS ${ARG_DEPS})
+endfunction()
+
+# servoflow_family_tests([DEPS ...])
+# Called from tests/unit/<family>/CMakeLists.txt: all test_*.cpp there form test_<family>.
+function(servoflow_family_tests)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  get_filename_component(family ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+  if(sources)
+    servoflow_add_unit_test(test_${family} SOURCES ${sources} DEPS servoflow::${family} ${ARG_DEPS})
+  endif()
+endfunction()

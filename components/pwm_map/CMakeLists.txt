@@ -1,0 +1,1 @@
+servoflow_component_family()
