@@ -51,3 +51,20 @@ function(servoflow_family_tests)
     servoflow_add_unit_test(test_${family} SOURCES ${sources} DEPS servoflow::${family} ${ARG_DEPS})
   endif()
 endfunction()
+
+# servoflow_add_plugin(NAME SOURCES ... [DEPS ...])
+# A Boost.DLL-loadable MODULE libservoflow_NAME.so in <build>/plugins. Plugins see only the SDK
+# and components; --no-undefined catches a missing link at build time rather than at dlopen.
+function(servoflow_add_plugin name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  set(target servoflow_plugin_${name})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  set_target_properties(${target} PROPERTIES
+    OUTPUT_NAME servoflow_${name}
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_link_libraries(${target} PRIVATE servoflow::sdk ${ARG_DEPS})
+  target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  install(TARGETS ${target} LIBRARY DESTINATION lib/servoflow/plugins)
+endfunction()

@@ -1,1 +1,4 @@
-# filled in by the foundation work
+add_executable(servoflow servoflow/main.cpp)
+target_link_libraries(servoflow PRIVATE servoflow::runtime CLI11::CLI11 spdlog::spdlog)
+set_target_properties(servoflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS servoflow RUNTIME DESTINATION bin)

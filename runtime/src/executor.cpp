@@ -1,0 +1,629 @@
+// Runs a built graph in this process: binds ports to slots and DDS topics, then steps the nodes
+// in the global schedule, in lockstep (simulated time) or realtime (wall clock, absolute deadlines).
+
+#include <pthread.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include "graph_builder.hpp"
+#include "node_logger.hpp"
+#include "recorder.hpp"
+#include "servoflow/runner.hpp"
+#include "transport.hpp"
+
+namespace servoflow {
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_stop_signal(int s) { g_signal.store(s); }
+
+std::int64_t now_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t t) {
+  timespec ts{static_cast<time_t>(t / 1000000000LL), static_cast<long>(t % 1000000000LL)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    if (g_signal.load()) return;
+  }
+}
+
+// Type-erased operations on slots of each message type.
+struct SlotOps {
+  std::unique_ptr<SlotBase> (*make)(int size, int aux);
+  void (*copy)(SlotBase& dst, const SlotBase& src);
+  bool (*finite)(const SlotBase& s);
+};
+
+template <class T> bool all_finite(const T& m);
+template <> bool all_finite(const JointState& m) {
+  return m.position.allFinite() && m.velocity.allFinite() && m.acceleration.allFinite() && m.effort.allFinite();
+}
+template <> bool all_finite(const TaskState& m) {
+  return m.pose.allFinite() && m.twist.allFinite() && m.acceleration.allFinite();
+}
+template <> bool all_finite(const ActuatorCommand& m) { return m.value.allFinite(); }
+template <> bool all_finite(const SensorFrame& m) { return m.load_cells.allFinite(); }
+
+template <class T> const SlotOps* ops_for() {
+  static const SlotOps ops{
+      [](int size, int aux) -> std::unique_ptr<SlotBase> {
+        auto s = std::make_unique<Slot<T>>();
+        resize_message(s->value, size, aux);
+        return s;
+      },
+      [](SlotBase& dst, const SlotBase& src) {
+        auto& d = static_cast<Slot<T>&>(dst);
+        const auto& s = static_cast<const Slot<T>&>(src);
+        d.value = s.value;
+        d.seq = s.seq;
+        d.stamp_ns = s.stamp_ns;
+      },
+      [](const SlotBase& s) { return all_finite(static_cast<const Slot<T>&>(s).value); }};
+  return &ops;
+}
+
+const SlotOps* slot_ops(MessageType t) {
+  switch (t) {
+    case MessageType::joint_state: return ops_for<JointState>();
+    case MessageType::task_state: return ops_for<TaskState>();
+    case MessageType::actuator_command: return ops_for<ActuatorCommand>();
+    case MessageType::sensor_frame: return ops_for<SensorFrame>();
+  }
+  return nullptr;
+}
+
+struct LocalTopic {
+  std::string name;        // "" for an output the graph does not map
+  const SlotOps* ops = nullptr;
+  std::unique_ptr<SlotBase> slot;
+  std::unique_ptr<TopicWriter> writer;  // this process writes it
+  std::unique_ptr<TopicReader> reader;  // another process writes it
+  int writer_node = -1;
+  int record_stream = -1;
+};
+
+struct InputBinding {
+  LocalTopic* topic = nullptr;
+  std::unique_ptr<SlotBase> latch;  // blocks without direct feedthrough read a copy made at instant start
+  const DeclaredPort* decl = nullptr;
+};
+
+struct OutputBinding {
+  LocalTopic* topic = nullptr;
+};
+
+struct LocalNode {
+  BuiltNode* node = nullptr;
+  int index = 0;
+  std::int64_t period_ns = 0;
+  int group = 0;
+  std::vector<InputBinding> inputs;
+  std::vector<OutputBinding> outputs;
+  StepContext ctx;
+  bool activated = false;
+};
+
+struct GroupAccumulator {
+  std::int64_t period_ns = 0;
+  std::int64_t ticks = 0, overruns = 0;
+  double sum_late = 0, max_late = 0;
+  std::vector<float> late_us;  // preallocated, for the p99
+};
+
+class Executor {
+ public:
+  Executor(BuiltGraph& g, const RunOptions& opt) : g_(g), opt_(opt) {}
+
+  RunReport run();
+
+ private:
+  void bind();
+  bool start_barrier(std::string& error);
+  bool fetch(InputBinding& in, const LocalNode& reader, std::int64_t t, bool strict, std::string& error);
+  void publish(LocalNode& n, std::int64_t t);
+  void safe_stop(std::int64_t t);
+  bool is_local(const BuiltNode& n) const { return opt_.process.empty() || n.process == opt_.process; }
+
+  BuiltGraph& g_;
+  const RunOptions& opt_;
+  bool lockstep_ = true;
+  bool multi_process_ = false;
+  std::int64_t duration_ns_ = 0;
+  std::unique_ptr<Transport> transport_;
+  std::unique_ptr<Recorder> recorder_;
+  std::vector<std::unique_ptr<LocalTopic>> topics_;
+  std::vector<LocalNode> order_;  // local nodes in schedule order
+  std::vector<GroupAccumulator> groups_;
+};
+
+void Executor::bind() {
+  const std::string participant = "servoflow/" + g_.spec.name + (opt_.process.empty() ? "" : "/" + opt_.process);
+  int domain = opt_.domain >= 0 ? opt_.domain : g_.spec.domain;
+  transport_ = std::make_unique<Transport>(domain, participant);
+
+  std::set<std::string> record_only(opt_.record_topics.begin(), opt_.record_topics.end());
+  if (!opt_.record_dir.empty()) recorder_ = std::make_unique<Recorder>(opt_.record_dir);
+
+  std::map<std::string, LocalTopic*> by_name;
+  for (const auto& t : g_.topics) {
+    if (t.writer < 0) continue;
+    const BuiltNode& writer = g_.nodes[static_cast<std::size_t>(t.writer)];
+    bool local_writer = is_local(writer);
+    bool local_reader = false, remote_reader = false;
+    for (const auto& [ni, pi] : t.readers) {
+      (void)pi;
+      (is_local(g_.nodes[static_cast<std::size_t>(ni)]) ? local_reader : remote_reader) = true;
+    }
+    if (!local_writer && !local_reader) continue;
+    auto lt = std::make_unique<LocalTopic>();
+    lt->name = t.name;
+    lt->ops = slot_ops(t.spec.type);
+    lt->slot = lt->ops->make(t.spec.size, t.spec.aux_size);
+    lt->writer_node = t.writer;
+    QosSpec qos = g_.spec.default_qos;
+    if (auto it = g_.spec.topic_qos.find(t.name); it != g_.spec.topic_qos.end()) qos = it->second;
+    if (lockstep_ && (remote_reader || !local_writer)) {
+      // Lockstep across processes: every sample must arrive, in order.
+      qos.reliable = true;
+      qos.keep_all = false;
+      qos.depth = std::max(qos.depth, 1000);
+    }
+    if (local_writer) {
+      lt->writer = transport_->make_writer(t.name, t.spec.type, qos, writer.spec->name, t.spec.unit);
+      if (recorder_ && (record_only.empty() || record_only.count(t.name)))
+        lt->record_stream = recorder_->add_topic(t.name, t.spec.type, t.spec.size, t.spec.aux_size);
+    } else {
+      QosSpec rq = qos;
+      if (lockstep_) rq.keep_all = true;  // our own queue: never drop in lockstep
+      lt->reader = transport_->make_reader(t.name, t.spec.type, rq);
+    }
+    by_name[t.name] = lt.get();
+    topics_.push_back(std::move(lt));
+  }
+
+  std::map<std::int64_t, int> group_of_period;
+  for (int idx : g_.schedule) {
+    BuiltNode& bn = g_.nodes[static_cast<std::size_t>(idx)];
+    if (!is_local(bn)) continue;
+    LocalNode ln;
+    ln.node = &bn;
+    ln.index = idx;
+    ln.period_ns = bn.spec->period_ns;
+    if (!group_of_period.count(ln.period_ns)) {
+      group_of_period[ln.period_ns] = static_cast<int>(groups_.size());
+      GroupAccumulator acc;
+      acc.period_ns = ln.period_ns;
+      groups_.push_back(acc);
+    }
+    ln.group = group_of_period[ln.period_ns];
+    ln.ctx.dt = ln.period_ns * 1e-9;
+    ln.ctx.log = bn.logger.get();
+    for (auto& in : bn.inputs) {
+      InputBinding b;
+      b.decl = &in;
+      if (!in.topic.empty()) {
+        b.topic = by_name.at(in.topic);
+        if (!bn.feedthrough) {
+          b.latch = b.topic->ops->make(in.spec.size, in.spec.aux_size);
+          in.input->bind(b.latch.get());
+        } else {
+          in.input->bind(b.topic->slot.get());
+        }
+      }
+      ln.inputs.push_back(std::move(b));
+    }
+    for (auto& out : bn.outputs) {
+      OutputBinding b;
+      if (!out.topic.empty()) {
+        b.topic = by_name.at(out.topic);
+      } else {
+        auto lt = std::make_unique<LocalTopic>();
+        lt->ops = slot_ops(out.spec.type);
+        lt->slot = lt->ops->make(out.spec.size, out.spec.aux_size);
+        b.topic = lt.get();
+        topics_.push_back(std::move(lt));
+      }
+      out.output->bind(b.topic->slot.get());
+      ln.outputs.push_back(b);
+    }
+    order_.push_back(std::move(ln));
+  }
+  multi_process_ = false;
+  for (const auto& t : topics_)
+    if (t->reader || (t->writer && [&] {
+          const TopicInfo* info = g_.topic(t->name);
+          for (const auto& [ni, pi] : info->readers)
+            if (!is_local(g_.nodes[static_cast<std::size_t>(ni)])) return true;
+          return false;
+        }()))
+      multi_process_ = true;
+}
+
+// Lockstep across processes: every process waits until its cross-process writers and readers are
+// matched, announces itself, and starts when it has heard every process of the graph.
+bool Executor::start_barrier(std::string& error) {
+  auto sync = transport_->make_sync(g_.spec.name);
+  std::set<std::string> expected;
+  for (const auto& [proc, members] : g_.spec.processes) expected.insert(proc);
+  const std::int64_t deadline = now_ns() + 30'000'000'000LL;
+  bool announced = false;
+  while (true) {
+    if (g_signal.load()) {
+      error = "interrupted while waiting for the other processes";
+      return false;
+    }
+    bool matched = true;
+    std::string waiting;
+    for (const auto& t : topics_) {
+      if (t->reader && t->reader->matched_writers() < 1) {
+        matched = false;
+        waiting = "the writer of " + t->name;
+      }
+      if (t->writer) {
+        std::set<std::string> procs;
+        for (const auto& [ni, pi] : g_.topic(t->name)->readers) {
+          (void)pi;
+          const BuiltNode& r = g_.nodes[static_cast<std::size_t>(ni)];
+          if (!is_local(r)) procs.insert(r.process);
+        }
+        if (t->writer->matched_readers() < static_cast<int>(procs.size())) {
+          matched = false;
+          waiting = "the readers of " + t->name;
+        }
+      }
+    }
+    if (matched && !announced) {
+      sync->announce(opt_.process, 0);
+      announced = true;
+    }
+    std::set<std::string> heard;
+    for (const auto& [p, tick] : sync->heard()) heard.insert(p);
+    heard.insert(opt_.process);
+    if (announced && heard == expected) return true;
+    if (now_ns() > deadline) {
+      std::vector<std::string> missing;
+      for (const auto& p : expected)
+        if (!heard.count(p)) missing.push_back(p);
+      error = "lockstep start: no answer after 30 s from process(es) " + join(missing) +
+              (waiting.empty() ? "" : " (waiting for " + waiting + ")") +
+              "; start each with `servoflow run GRAPH --process NAME` on the same domain";
+      return false;
+    }
+    timespec ts{0, 2'000'000};
+    nanosleep(&ts, nullptr);
+  }
+}
+
+bool Executor::fetch(InputBinding& in, const LocalNode& reader, std::int64_t t, bool strict, std::string& error) {
+  LocalTopic* topic = in.topic;
+  if (!topic || !topic->reader) return true;
+  if (!lockstep_) {
+    topic->reader->take_latest(*topic->slot);
+    return true;
+  }
+  // The sample this reader would see in a single process: every run of the writer at earlier
+  // instants, plus this instant's if the writer comes first in the schedule.
+  const BuiltNode& w = g_.nodes[static_cast<std::size_t>(topic->writer_node)];
+  const std::int64_t pw = w.spec->period_ns;
+  std::uint64_t want = t == 0 ? 0 : static_cast<std::uint64_t>((t - 1) / pw + 1);
+  if (!strict && t % pw == 0 && w.order < reader.node->order) ++want;
+  std::int64_t give_up = 0;
+  while (topic->slot->seq < want) {
+    if (topic->reader->take_next(*topic->slot)) continue;
+    if (give_up == 0) give_up = now_ns() + 10'000'000'000LL;
+    if (g_signal.load()) {
+      error = "interrupted";
+      return false;
+    }
+    if (now_ns() > give_up) {
+      error = "lockstep: waited 10 s for sample " + std::to_string(want) + " of " + topic->name + " from node '" +
+              w.spec->name + "' (process '" + w.process + "'); last received " + std::to_string(topic->slot->seq);
+      return false;
+    }
+    topic->reader->wait(std::chrono::milliseconds(100));
+  }
+  return true;
+}
+
+void Executor::publish(LocalNode& n, std::int64_t t) {
+  for (auto& out : n.outputs) {
+    LocalTopic* topic = out.topic;
+    topic->slot->seq += 1;
+    topic->slot->stamp_ns = t;
+    if (topic->writer) topic->writer->write(*topic->slot);
+    if (topic->record_stream >= 0) recorder_->append(topic->record_stream, *topic->slot);
+  }
+}
+
+void Executor::safe_stop(std::int64_t t) {
+  for (auto& n : order_) {
+    if (n.node->role != Role::driver || !n.activated) continue;
+    try {
+      n.node->handle.block->safe_state();
+    } catch (const std::exception& e) {
+      spdlog::error("[{}] safe_state failed: {}", n.node->spec->name, e.what());
+    }
+    publish(n, t);
+  }
+  for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
+    if (!it->activated) continue;
+    try {
+      it->node->handle.block->deactivate();
+    } catch (const std::exception& e) {
+      spdlog::error("[{}] deactivate failed: {}", it->node->spec->name, e.what());
+    }
+    it->activated = false;
+  }
+  if (recorder_) recorder_->close();
+}
+
+RunReport Executor::run() {
+  RunReport report;
+  lockstep_ = g_.spec.clock.mode == ClockMode::lockstep;
+  duration_ns_ = g_.spec.clock.duration_ns;
+  bind();
+  if (order_.empty()) {
+    report.exit_code = kExitError;
+    report.message = "process '" + opt_.process + "' has no nodes";
+    return report;
+  }
+
+  std::string error;
+  if (lockstep_ && multi_process_ && !start_barrier(error)) {
+    report.exit_code = kExitError;
+    report.message = error;
+    if (recorder_) recorder_->close();
+    return report;
+  }
+
+  for (auto& n : order_) {
+    try {
+      n.node->handle.block->activate();
+      n.activated = true;
+    } catch (const std::exception& e) {
+      report.exit_code = kExitError;
+      report.message = "node '" + n.node->spec->name + "': activate failed: " + e.what();
+      safe_stop(0);
+      return report;
+    }
+  }
+
+  const std::int64_t base = g_.base_period_ns;
+  const std::int64_t instants = duration_ns_ / base;  // t = 0 .. duration inclusive
+  for (auto& gacc : groups_)
+    gacc.late_us.reserve(static_cast<std::size_t>(std::min<std::int64_t>(instants / (gacc.period_ns / base) + 2, 10'000'000)));
+  const bool show_progress = opt_.progress && isatty(STDERR_FILENO) && lockstep_;
+  const std::int64_t wall_start = now_ns();
+  std::int64_t next_progress = wall_start + 500'000'000;
+  std::int64_t t = 0;
+  std::int64_t last_t = 0;
+  bool faulted = false;
+
+  for (std::int64_t k = 0; k <= instants && !faulted; ++k) {
+    t = k * base;
+    if (int s = g_signal.load()) {
+      report.message = std::string("stopped by ") + (s == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
+                       std::to_string(t * 1e-9) + " s";
+      break;
+    }
+    std::int64_t late = 0;
+    if (!lockstep_) {
+      std::int64_t deadline = wall_start + t;
+      sleep_until_ns(deadline);
+      late = now_ns() - deadline;
+    }
+    // Phase 1: blocks without direct feedthrough see what was published before this instant.
+    for (auto& n : order_) {
+      if (t % n.period_ns != 0 || n.node->feedthrough) continue;
+      for (auto& in : n.inputs) {
+        if (!in.topic) continue;
+        if (!fetch(in, n, t, true, error)) {
+          faulted = true;
+          break;
+        }
+        in.topic->ops->copy(*in.latch, *in.topic->slot);
+      }
+    }
+    // Phase 2: every due node in schedule order.
+    for (auto& n : order_) {
+      if (faulted) break;
+      if (t % n.period_ns != 0) continue;
+      if (n.node->feedthrough)
+        for (auto& in : n.inputs)
+          if (!fetch(in, n, t, false, error)) faulted = true;
+      if (faulted) break;
+      if (n.node->role == Role::driver) {
+        for (auto& in : n.inputs) {
+          const SlotBase* s = in.latch ? in.latch.get() : (in.topic ? in.topic->slot.get() : nullptr);
+          if (s && s->seq > 0 && !in.topic->ops->finite(*s)) {
+            error = "NaN/Inf reached driver '" + n.node->spec->name + "' on input '" + in.decl->spec.name + "' (" +
+                    in.topic->name + ")";
+            faulted = true;
+          }
+        }
+        if (faulted) break;
+      }
+      n.ctx.t = t * 1e-9;
+      Status st = Status::ok();
+      try {
+        st = n.node->handle.block->step(n.ctx);
+      } catch (const std::exception& e) {
+        error = "node '" + n.node->spec->name + "' threw from step(): " + e.what();
+        faulted = true;
+        break;
+      } catch (...) {
+        error = "node '" + n.node->spec->name + "' threw from step()";
+        faulted = true;
+        break;
+      }
+      if (!st.is_ok()) {
+        error = "node '" + n.node->spec->name + "' faulted at t = " + std::to_string(t * 1e-9) + " s: " + st.message();
+        faulted = true;
+        break;
+      }
+      publish(n, t);
+      ++n.ctx.tick;
+    }
+    last_t = t;
+    // Statistics per group due at this instant.
+    std::int64_t done = lockstep_ ? 0 : now_ns();
+    for (auto& gacc : groups_) {
+      if (t % gacc.period_ns != 0) continue;
+      ++gacc.ticks;
+      if (!lockstep_) {
+        double late_us = late * 1e-3;
+        gacc.sum_late += late_us;
+        gacc.max_late = std::max(gacc.max_late, late_us);
+        if (gacc.late_us.size() < gacc.late_us.capacity()) gacc.late_us.push_back(static_cast<float>(late_us));
+        if (done > wall_start + t + gacc.period_ns) ++gacc.overruns;
+      }
+    }
+    if (show_progress && (k & 1023) == 0) {
+      std::int64_t w = now_ns();
+      if (w > next_progress) {
+        double sim = t * 1e-9, wall = (w - wall_start) * 1e-9;
+        double rtf = sim / std::max(wall, 1e-9);
+        double eta = (duration_ns_ - t) * 1e-9 / std::max(rtf, 1e-9);
+        std::fprintf(stderr, "\r  t = %.2f / %.2f s   %.0fx real time   ETA %.1f s   ", sim, duration_ns_ * 1e-9, rtf, eta);
+        next_progress = w + 500'000'000;
+      }
+    }
+  }
+  if (show_progress) std::fprintf(stderr, "\r%70s\r", "");
+  report.wall_s = (now_ns() - wall_start) * 1e-9;
+  report.simulated_s = last_t * 1e-9;
+  if (faulted) {
+    report.exit_code = kExitError;
+    report.message = error;
+    spdlog::error("{}; drivers to safe state", error);
+  }
+  safe_stop(last_t);
+  for (auto& gacc : groups_) {
+    GroupStats s;
+    s.rate_hz = 1e9 / static_cast<double>(gacc.period_ns);
+    s.ticks = gacc.ticks;
+    s.overruns = gacc.overruns;
+    if (!lockstep_ && gacc.ticks > 0) {
+      s.jitter_mean_us = gacc.sum_late / static_cast<double>(gacc.ticks);
+      s.jitter_max_us = gacc.max_late;
+      if (!gacc.late_us.empty()) {
+        auto v = gacc.late_us;
+        std::size_t i = static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1));
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
+        s.jitter_p99_us = v[i];
+      }
+    }
+    report.groups.push_back(s);
+  }
+  if (report.message.empty()) report.message = "completed";
+  return report;
+}
+
+void write_run_yaml(const BuiltGraph& g, const RunOptions& opt) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "graph_file" << YAML::Value << opt.graph_file;
+  out << YAML::Key << "command_line" << YAML::Value << opt.command_line;
+  out << YAML::Key << "git_revision" << YAML::Value << SERVOFLOW_GIT_REVISION;
+  out << YAML::Key << "servoflow_version" << YAML::Value << SERVOFLOW_VERSION;
+  out << YAML::Key << "variants" << YAML::Value << YAML::Flow << opt.variants;
+  out << YAML::Key << "sets" << YAML::Value << YAML::Flow << opt.sets;
+  out << YAML::Key << "process" << YAML::Value << (opt.process.empty() ? std::string("all") : opt.process);
+  out << YAML::Key << "resolved" << YAML::Value << g.spec.resolved;
+  out << YAML::Key << "definitions" << YAML::Value << g.spec.definitions.root;
+  out << YAML::EndMap;
+  std::ofstream f(opt.record_dir + "/run.yaml");
+  f << out.c_str() << "\n";
+}
+
+}  // namespace
+
+GraphSpec load_for_run(const GraphOptions& opt);
+
+RunReport run_graph(const RunOptions& opt) {
+  RunReport report;
+  PluginRegistry registry;
+  BuiltGraph g;
+  try {
+    GraphSpec spec = load_for_run(opt);
+    if (!opt.mode.empty()) spec.clock.mode = opt.mode == "realtime" ? ClockMode::realtime : ClockMode::lockstep;
+    if (opt.duration_s >= 0) spec.clock.duration_ns = static_cast<std::int64_t>(std::llround(opt.duration_s * 1e9));
+    if (!opt.process.empty()) {
+      std::vector<std::string> names;
+      bool found = false;
+      for (const auto& [p, m] : spec.processes) {
+        names.push_back(p);
+        found = found || p == opt.process;
+      }
+      if (!found) {
+        report.exit_code = kExitUsage;
+        report.message = "--process " + opt.process + ": " + valid_list(opt.process, names);
+        return report;
+      }
+    }
+    g = build_graph(std::move(spec), registry);
+  } catch (const GraphError& e) {
+    report.exit_code = kExitError;
+    report.message = e.what();
+    return report;
+  }
+  if (!opt.record_dir.empty()) {
+    try {
+      std::filesystem::create_directories(opt.record_dir);
+      write_run_yaml(g, opt);
+    } catch (const std::exception& e) {
+      report.exit_code = kExitError;
+      report.message = std::string("cannot write the recording: ") + e.what();
+      return report;
+    }
+  }
+  g_signal.store(0);
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+
+  if (opt.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) spdlog::warn("mlockall failed (needs CAP_IPC_LOCK)");
+  if (opt.realtime_fifo) {
+    sched_param sp{};
+    sp.sched_priority = 80;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) spdlog::warn("SCHED_FIFO refused (needs CAP_SYS_NICE)");
+  }
+  if (opt.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(opt.cpu, &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0) spdlog::warn("cannot pin to CPU {}", opt.cpu);
+  }
+  try {
+    Executor ex(g, opt);
+    report = ex.run();
+  } catch (const std::exception& e) {
+    report.exit_code = kExitError;
+    report.message = e.what();
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  return report;
+}
+
+}  // namespace servoflow

@@ -1,0 +1,498 @@
+// Graph file loading: includes, variants, --set overrides, then the structure of every node.
+// Errors are collected, not thrown one by one, so a user fixes a file in one pass.
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "graph_spec.hpp"
+
+namespace fs = std::filesystem;
+
+namespace servoflow {
+
+SourceLocation location_of(const std::string& file, const YAML::Node& node) {
+  if (!node.IsDefined()) return {file, 0, 0};
+  YAML::Mark m = node.Mark();
+  if (m.is_null()) return {"", 0, 0};  // created by an override, not read from a file
+  return {file, m.line + 1, m.column + 1};
+}
+
+const NodeSpec* GraphSpec::find_node(const std::string& n) const {
+  for (const auto& node : nodes)
+    if (node.name == n) return &node;
+  return nullptr;
+}
+
+std::string GraphSpec::process_of(const std::string& node) const {
+  for (const auto& [proc, members] : processes)
+    for (const auto& m : members)
+      if (m == node) return proc;
+  return "";
+}
+
+namespace {
+
+bool parse_number_with_suffix(std::string text, double& value, std::string& suffix) {
+  auto strip = [](std::string& s) {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+    std::size_t i = 0;
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    s.erase(0, i);
+  };
+  strip(text);
+  if (text.empty()) return false;
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  value = std::strtod(begin, &end);
+  if (end == begin || !std::isfinite(value)) return false;
+  suffix = end;
+  strip(suffix);
+  return true;
+}
+
+}  // namespace
+
+bool parse_duration_ns(const std::string& text, std::int64_t& ns) {
+  double v = 0;
+  std::string suffix;
+  if (!parse_number_with_suffix(text, v, suffix)) return false;
+  double scale = 0;
+  if (suffix.empty() || suffix == "s") scale = 1e9;
+  else if (suffix == "ms") scale = 1e6;
+  else if (suffix == "us") scale = 1e3;
+  else if (suffix == "ns") scale = 1;
+  else if (suffix == "min") scale = 60e9;
+  else return false;
+  if (v < 0) return false;
+  ns = static_cast<std::int64_t>(std::llround(v * scale));
+  return true;
+}
+
+bool parse_rate_period_ns(const std::string& text, std::int64_t& ns) {
+  double v = 0;
+  std::string suffix;
+  if (!parse_number_with_suffix(text, v, suffix)) return false;
+  double hz = 0;
+  if (suffix.empty() || suffix == "Hz") hz = v;
+  else if (suffix == "kHz") hz = v * 1e3;
+  else if (suffix == "MHz") hz = v * 1e6;
+  else return false;
+  if (hz <= 0) return false;
+  ns = static_cast<std::int64_t>(std::llround(1e9 / hz));
+  return ns > 0;
+}
+
+namespace {
+
+const std::vector<std::string> kGraphKeys = {"graph", "description", "include", "clock", "nodes",
+                                             "variants", "processes", "qos", "topics", "domain"};
+const std::vector<std::string> kNodeKeys = {"plugin", "params", "inputs", "outputs", "rate",
+                                            "period", "description"};
+const std::vector<std::string> kClockKeys = {"mode", "period", "duration"};
+const std::vector<std::string> kQosKeys = {"reliability", "history", "depth"};
+const std::vector<std::string> kVariantKeys = {"description", "nodes", "clock", "processes", "qos", "topics"};
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+class Loader {
+ public:
+  explicit Loader(Diagnostics& d) : diag_(d) {}
+
+  YAML::Node load_file(const std::string& path, const SourceLocation& from) {
+    if (!fs::exists(path)) {
+      diag_.error(from, "", "", "cannot open '" + path + "': no such file");
+      return {};
+    }
+    try {
+      return YAML::LoadFile(path);
+    } catch (const YAML::ParserException& e) {
+      diag_.error({path, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax: " + e.msg);
+    } catch (const YAML::BadFile&) {
+      diag_.error(from, "", "", "cannot read '" + path + "'");
+    }
+    return {};
+  }
+
+  // Merges the top-level keys of `path` (and what it includes) into the definitions.
+  void load_include(const std::string& path, const SourceLocation& from, Definitions& defs,
+                    std::set<std::string>& stack) {
+    std::string canonical = fs::weakly_canonical(path).string();
+    if (stack.count(canonical)) {
+      diag_.error(from, "", "include", "include cycle through '" + path + "'");
+      return;
+    }
+    std::size_t errors_before = diag_.errors().size();
+    YAML::Node root = load_file(path, from);
+    if (diag_.errors().size() != errors_before) return;
+    if (!root.IsMap()) {
+      diag_.error(location_of(path, root), "", "", "an included file must be a map of definitions");
+      return;
+    }
+    stack.insert(canonical);
+    if (root["include"]) includes_of(path, root["include"], defs, stack);
+    for (auto it = root.begin(); it != root.end(); ++it) {
+      std::string key = it->first.as<std::string>();
+      if (key == "include") continue;
+      defs.root[key] = it->second;
+      defs.file_of_key[key] = path;
+    }
+    stack.erase(canonical);
+  }
+
+  void includes_of(const std::string& file, const YAML::Node& inc, Definitions& defs,
+                   std::set<std::string>& stack) {
+    std::vector<YAML::Node> items;
+    if (inc.IsScalar()) items.push_back(inc);
+    else if (inc.IsSequence()) for (const auto& i : inc) items.push_back(i);
+    else {
+      diag_.error(location_of(file, inc), "", "include", "expected a file name or a list of file names");
+      return;
+    }
+    fs::path dir = fs::path(file).parent_path();
+    for (const auto& i : items) {
+      if (!i.IsScalar()) {
+        diag_.error(location_of(file, i), "", "include", "expected a file name");
+        continue;
+      }
+      load_include((dir / i.Scalar()).string(), location_of(file, i), defs, stack);
+    }
+  }
+
+ private:
+  Diagnostics& diag_;
+};
+
+// Overlay `src` onto `dst` (maps merge key by key, null removes, anything else replaces).
+void overlay(YAML::Node dst, const YAML::Node& src) {
+  for (auto it = src.begin(); it != src.end(); ++it) {
+    std::string key = it->first.as<std::string>();
+    const YAML::Node& value = it->second;
+    if (value.IsNull()) {
+      dst.remove(key);
+    } else if (value.IsMap() && dst[key] && dst[key].IsMap()) {
+      overlay(dst[key], value);
+    } else {
+      dst[key] = value;  // shared, not cloned: YAML::Clone drops the marks errors need
+    }
+  }
+}
+
+// A variant's node entry: a new plugin means a different block, so its params start afresh.
+void overlay_node(YAML::Node nodes, const std::string& name, const YAML::Node& change) {
+  if (change.IsNull()) {
+    nodes.remove(name);
+    return;
+  }
+  YAML::Node current = nodes[name];
+  if (!current || !current.IsMap()) {
+    nodes[name] = change;
+    return;
+  }
+  if (change.IsMap() && change["plugin"] && current["plugin"] &&
+      change["plugin"].Scalar() != current["plugin"].Scalar()) {
+    current.remove("params");
+  }
+  overlay(current, change);
+}
+
+}  // namespace
+
+GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
+  Diagnostics diag;
+  Loader loader(diag);
+  GraphSpec g;
+  g.file = path;
+  YAML::Node root = loader.load_file(path, {path, 0, 0});
+  if (!diag.ok()) throw GraphError(diag);
+  if (!root.IsMap()) {
+    diag.error(location_of(path, root), "", "", "a graph file must be a map with 'nodes', 'clock', ...");
+    throw GraphError(diag);
+  }
+
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    std::string key = it->first.as<std::string>();
+    if (!contains(kGraphKeys, key))
+      diag.error(location_of(path, it->first), "", key,
+                 "unknown top-level key; " + valid_list(key, kGraphKeys) +
+                     " (robot descriptions go in an included file)");
+  }
+
+  std::set<std::string> stack{fs::weakly_canonical(path).string()};
+  if (root["include"]) loader.includes_of(path, root["include"], g.definitions, stack);
+
+  // Variants, in the order given.
+  const YAML::Node variants = root["variants"];
+  for (const auto& v : options.variants) {
+    if (!variants || !variants.IsMap() || !variants[v]) {
+      std::vector<std::string> names;
+      if (variants && variants.IsMap())
+        for (auto it = variants.begin(); it != variants.end(); ++it) names.push_back(it->first.Scalar());
+      diag.error({path, 0, 0}, "", "variants", "no variant '" + v + "'; " + valid_list(v, names));
+      continue;
+    }
+    const YAML::Node var = variants[v];
+    if (!var.IsMap()) {
+      diag.error(location_of(path, var), "", "variants." + v, "a variant must be a map");
+      continue;
+    }
+    for (auto it = var.begin(); it != var.end(); ++it) {
+      std::string key = it->first.Scalar();
+      if (!contains(kVariantKeys, key)) {
+        diag.error(location_of(path, it->first), "", "variants." + v + "." + key,
+                   "unknown key in a variant; " + valid_list(key, kVariantKeys));
+        continue;
+      }
+      if (key == "description") continue;
+      if (key == "nodes") {
+        if (!root["nodes"]) root["nodes"] = YAML::Node(YAML::NodeType::Map);
+        YAML::Node nodes = root["nodes"];
+        for (auto n = it->second.begin(); n != it->second.end(); ++n)
+          overlay_node(nodes, n->first.Scalar(), n->second);
+      } else if (it->second.IsMap() && root[key] && root[key].IsMap()) {
+        overlay(root[key], it->second);
+      } else {
+        root[key] = it->second;
+      }
+    }
+  }
+
+  // --set overrides: node.param[.sub]=value or clock.key=value; values are YAML ("[1, 2]", "true").
+  for (const auto& s : options.sets) {
+    auto eq = s.find('=');
+    auto dot = s.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+      diag.error({}, "", s, "--set expects node.param=value (or clock.key=value)");
+      continue;
+    }
+    std::string head = s.substr(0, dot);
+    std::string rest = s.substr(dot + 1, eq - dot - 1);
+    YAML::Node value;
+    try {
+      value = YAML::Load(s.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      diag.error({}, "", s, "value is not valid YAML: " + e.msg);
+      continue;
+    }
+    YAML::Node target;
+    if (head == "clock") {
+      if (!root["clock"]) root["clock"] = YAML::Node(YAML::NodeType::Map);
+      target.reset(root["clock"]);
+    } else {
+      const YAML::Node nodes = root["nodes"];
+      if (!nodes || !nodes.IsMap() || !nodes[head]) {
+        std::vector<std::string> names;
+        if (nodes && nodes.IsMap())
+          for (auto it = nodes.begin(); it != nodes.end(); ++it) names.push_back(it->first.Scalar());
+        diag.error({}, head, s, "--set names no node '" + head + "'; " + valid_list(head, names));
+        continue;
+      }
+      YAML::Node node;
+      node.reset(root["nodes"][head]);
+      if (!node["params"] || !node["params"].IsMap()) node["params"] = YAML::Node(YAML::NodeType::Map);
+      target.reset(node["params"]);
+    }
+    // Walk the dotted path, creating maps as needed.
+    std::size_t start = 0;
+    while (true) {
+      std::size_t d = rest.find('.', start);
+      std::string part = rest.substr(start, d == std::string::npos ? std::string::npos : d - start);
+      if (d == std::string::npos) {
+        target[part] = value;
+        break;
+      }
+      if (!target[part] || !target[part].IsMap()) target[part] = YAML::Node(YAML::NodeType::Map);
+      target.reset(target[part]);  // reset() rebinds; operator= would overwrite the parent
+      start = d + 1;
+    }
+  }
+
+  g.resolved = root;
+  g.name = root["graph"] ? root["graph"].as<std::string>("") : fs::path(path).stem().string();
+
+  // clock
+  if (const YAML::Node clock = root["clock"]) {
+    if (!clock.IsMap()) {
+      diag.error(location_of(path, clock), "", "clock", "expected a map {mode, period, duration}");
+    } else {
+      for (auto it = clock.begin(); it != clock.end(); ++it) {
+        std::string key = it->first.Scalar();
+        const YAML::Node& v = it->second;
+        SourceLocation where = location_of(path, v);
+        if (key == "mode") {
+          std::string m = v.IsScalar() ? v.Scalar() : "";
+          if (m == "lockstep") g.clock.mode = ClockMode::lockstep;
+          else if (m == "realtime") g.clock.mode = ClockMode::realtime;
+          else diag.error(where, "", "clock.mode", "expected lockstep or realtime, found '" + m + "'");
+        } else if (key == "period" || key == "duration") {
+          std::int64_t ns = 0;
+          if (!v.IsScalar() || !parse_duration_ns(v.Scalar(), ns) || (key == "period" && ns <= 0))
+            diag.error(where, "", "clock." + key,
+                       "expected a duration such as 1ms, 0.2s or 10 (seconds), found '" +
+                           (v.IsScalar() ? v.Scalar() : std::string("a non-scalar")) + "'");
+          else (key == "period" ? g.clock.period_ns : g.clock.duration_ns) = ns;
+        } else {
+          diag.error(location_of(path, it->first), "", "clock." + key, "unknown key; " + valid_list(key, kClockKeys));
+        }
+      }
+    }
+  }
+
+  if (const YAML::Node d = root["domain"]) {
+    try {
+      g.domain = d.as<int>();
+      if (g.domain < 0 || g.domain > 232) throw YAML::Exception(d.Mark(), "range");
+    } catch (const YAML::Exception&) {
+      diag.error(location_of(path, d), "", "domain", "expected a DDS domain id 0..232");
+    }
+  }
+
+  auto parse_qos = [&](const YAML::Node& q, const std::string& ctx, QosSpec& out) {
+    if (!q.IsMap()) {
+      diag.error(location_of(path, q), "", ctx, "expected a map {reliability, history, depth}");
+      return;
+    }
+    for (auto it = q.begin(); it != q.end(); ++it) {
+      std::string key = it->first.Scalar();
+      std::string v = it->second.IsScalar() ? it->second.Scalar() : "";
+      SourceLocation where = location_of(path, it->second);
+      if (key == "reliability") {
+        if (v == "reliable") out.reliable = true;
+        else if (v == "best_effort") out.reliable = false;
+        else diag.error(where, "", ctx + ".reliability", "expected reliable or best_effort, found '" + v + "'");
+      } else if (key == "history") {
+        if (v == "keep_last") out.keep_all = false;
+        else if (v == "keep_all") out.keep_all = true;
+        else diag.error(where, "", ctx + ".history", "expected keep_last or keep_all, found '" + v + "'");
+      } else if (key == "depth") {
+        try {
+          out.depth = it->second.as<int>();
+          if (out.depth < 1) throw YAML::Exception(it->second.Mark(), "");
+        } catch (const YAML::Exception&) {
+          diag.error(where, "", ctx + ".depth", "expected a positive integer, found '" + v + "'");
+        }
+      } else {
+        diag.error(location_of(path, it->first), "", ctx + "." + key, "unknown QoS key; " + valid_list(key, kQosKeys));
+      }
+    }
+  };
+  if (root["qos"]) parse_qos(root["qos"], "qos", g.default_qos);
+  if (const YAML::Node topics = root["topics"]) {
+    if (!topics.IsMap()) diag.error(location_of(path, topics), "", "topics", "expected a map topic -> {qos: ...}");
+    else
+      for (auto it = topics.begin(); it != topics.end(); ++it) {
+        QosSpec q = g.default_qos;
+        const YAML::Node& t = it->second;
+        if (t.IsMap() && t["qos"]) parse_qos(t["qos"], "topics." + it->first.Scalar() + ".qos", q);
+        else diag.error(location_of(path, t), "", "topics." + it->first.Scalar(), "expected {qos: {...}}");
+        g.topic_qos[it->first.Scalar()] = q;
+      }
+  }
+
+  // nodes
+  const YAML::Node nodes = root["nodes"];
+  if (!nodes || !nodes.IsMap() || nodes.size() == 0) {
+    diag.error(location_of(path, nodes ? nodes : root), "", "nodes", "a graph needs a non-empty 'nodes' map");
+  } else {
+    for (auto it = nodes.begin(); it != nodes.end(); ++it) {
+      NodeSpec n;
+      n.name = it->first.Scalar();
+      n.where = location_of(path, it->first);
+      const YAML::Node& body = it->second;
+      if (!body.IsMap()) {
+        diag.error(n.where, n.name, "", "a node must be a map with at least 'plugin'");
+        continue;
+      }
+      for (auto k = body.begin(); k != body.end(); ++k) {
+        std::string key = k->first.Scalar();
+        if (!contains(kNodeKeys, key))
+          diag.error(location_of(path, k->first), n.name, key, "unknown node key; " + valid_list(key, kNodeKeys));
+      }
+      if (!body["plugin"] || !body["plugin"].IsScalar() || body["plugin"].Scalar().empty())
+        diag.error(n.where, n.name, "plugin", "missing: every node names the block it runs (see `servoflow plugins`)");
+      else
+        n.plugin = body["plugin"].Scalar();
+      if (body["params"] && !body["params"].IsNull()) {
+        if (!body["params"].IsMap()) diag.error(location_of(path, body["params"]), n.name, "params", "expected a map");
+        else n.params = body["params"];
+      }
+      for (const char* dir : {"inputs", "outputs"}) {
+        const YAML::Node ports = body[dir];
+        if (!ports || ports.IsNull()) continue;
+        if (!ports.IsMap()) {
+          diag.error(location_of(path, ports), n.name, dir, "expected a map port -> topic");
+          continue;
+        }
+        for (auto p = ports.begin(); p != ports.end(); ++p) {
+          PortMapping m{p->first.Scalar(), p->second.IsScalar() ? p->second.Scalar() : "",
+                        location_of(path, p->second)};
+          if (m.topic.empty() || m.topic[0] != '/')
+            diag.error(m.where, n.name, std::string(dir) + "." + m.port,
+                       "a topic name is a string starting with '/', found '" + m.topic + "'");
+          (std::string(dir) == "inputs" ? n.inputs : n.outputs).push_back(m);
+        }
+      }
+      if (body["rate"] && body["period"])
+        diag.error(location_of(path, body["period"]), n.name, "period", "give either rate or period, not both");
+      if (const YAML::Node r = body["rate"]) {
+        if (!r.IsScalar() || !parse_rate_period_ns(r.Scalar(), n.period_ns))
+          diag.error(location_of(path, r), n.name, "rate", "expected a rate such as 1kHz, 100Hz or 1000, found '" +
+                                                              (r.IsScalar() ? r.Scalar() : std::string("?")) + "'");
+      } else if (const YAML::Node p = body["period"]) {
+        if (!p.IsScalar() || !parse_duration_ns(p.Scalar(), n.period_ns) || n.period_ns <= 0)
+          diag.error(location_of(path, p), n.name, "period", "expected a duration such as 1ms or 0.2s");
+      }
+      if (n.period_ns == 0) n.period_ns = g.clock.period_ns;
+      if (g.clock.period_ns > 0 && n.period_ns % 1000 != 0)
+        diag.error(location_of(path, body["rate"] ? body["rate"] : body["period"]), n.name, "rate",
+                   "the period must be a whole number of microseconds");
+      g.nodes.push_back(std::move(n));
+    }
+  }
+
+  // processes
+  if (const YAML::Node procs = root["processes"]) {
+    if (!procs.IsMap()) {
+      diag.error(location_of(path, procs), "", "processes", "expected a map process -> [node, ...]");
+    } else {
+      std::map<std::string, std::string> owner;
+      for (auto it = procs.begin(); it != procs.end(); ++it) {
+        std::string proc = it->first.Scalar();
+        std::vector<std::string> members;
+        if (!it->second.IsSequence()) {
+          diag.error(location_of(path, it->second), "", "processes." + proc, "expected a list of node names");
+          continue;
+        }
+        for (const auto& m : it->second) {
+          std::string node = m.Scalar();
+          if (!g.find_node(node)) {
+            std::vector<std::string> names;
+            for (const auto& n : g.nodes) names.push_back(n.name);
+            diag.error(location_of(path, m), "", "processes." + proc, "no node '" + node + "'; " + valid_list(node, names));
+          } else if (owner.count(node)) {
+            diag.error(location_of(path, m), node, "processes." + proc, "node is already in process '" + owner[node] + "'");
+          } else {
+            owner[node] = proc;
+          }
+          members.push_back(node);
+        }
+        g.processes.emplace_back(proc, members);
+      }
+      for (const auto& n : g.nodes)
+        if (!owner.count(n.name))
+          diag.error(n.where, n.name, "processes", "node is in no process; with a processes map every node needs one");
+    }
+  }
+
+  if (!diag.ok()) throw GraphError(diag);
+  return g;
+}
+
+}  // namespace servoflow

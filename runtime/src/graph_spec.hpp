@@ -1,0 +1,84 @@
+#pragma once
+// A graph file, parsed: what to build, before any plugin is loaded. Includes are merged into
+// `definitions` (robot descriptions, referenced from params as ${motors.m1}), variants and
+// --set overrides are already applied.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "diagnostics.hpp"
+
+namespace servoflow {
+
+struct QosSpec {
+  bool reliable = true;  // control defaults: reliable, keep-last 1
+  bool keep_all = false;
+  int depth = 1;
+};
+
+struct PortMapping {
+  std::string port;
+  std::string topic;
+  SourceLocation where;
+};
+
+struct NodeSpec {
+  std::string name;
+  std::string plugin;
+  SourceLocation where;         // of the node's key
+  YAML::Node params;            // a map, or null for none
+  std::vector<PortMapping> inputs;
+  std::vector<PortMapping> outputs;
+  std::int64_t period_ns = 0;   // after loading: never 0 (the clock period when unset)
+};
+
+enum class ClockMode { lockstep, realtime };
+
+struct ClockSpec {
+  ClockMode mode = ClockMode::lockstep;
+  std::int64_t period_ns = 1'000'000;
+  std::int64_t duration_ns = 1'000'000'000;
+};
+
+// Top-level keys of included files, for ${a.b.c} references in params.
+struct Definitions {
+  YAML::Node root = YAML::Node(YAML::NodeType::Map);
+  std::map<std::string, std::string> file_of_key;
+};
+
+struct GraphSpec {
+  std::string name;
+  std::string file;
+  ClockSpec clock;
+  std::vector<NodeSpec> nodes;  // in file order (ties in the schedule are broken by it)
+  std::vector<std::pair<std::string, std::vector<std::string>>> processes;
+  QosSpec default_qos;
+  std::map<std::string, QosSpec> topic_qos;
+  int domain = 0;
+  Definitions definitions;
+  YAML::Node resolved;          // the graph after variants and overrides, for run.yaml
+
+  const NodeSpec* find_node(const std::string& name) const;
+  // Process that runs `node` ("" when the graph has no processes map).
+  std::string process_of(const std::string& node) const;
+};
+
+struct LoadOptions {
+  std::vector<std::string> variants;  // applied in order
+  std::vector<std::string> sets;      // "node.param=value" / "clock.key=value", YAML-typed values
+};
+
+// Parses and checks the file's structure; throws GraphError listing every problem found.
+GraphSpec load_graph(const std::string& path, const LoadOptions& options = {});
+
+// "1ms", "0.2 s", "5" (seconds) -> ns; "10kHz", "100 Hz", "1000" -> period in ns. false on junk.
+bool parse_duration_ns(const std::string& text, std::int64_t& ns);
+bool parse_rate_period_ns(const std::string& text, std::int64_t& ns);
+
+SourceLocation location_of(const std::string& file, const YAML::Node& node);
+
+}  // namespace servoflow

@@ -1,0 +1,126 @@
+#include "recorder.hpp"
+
+#include <charconv>
+#include <filesystem>
+#include <stdexcept>
+
+namespace servoflow {
+
+namespace {
+
+constexpr std::size_t kFlushBytes = 1 << 16;
+
+void put(std::string& out, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out += ',';
+  out.append(buf, r.ptr);
+}
+void put(std::string& out, std::int32_t v) {
+  char buf[16];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out += ',';
+  out.append(buf, r.ptr);
+}
+template <class V> void put_all(std::string& out, const V& v) {
+  for (int i = 0; i < v.size(); ++i) put(out, v[i]);
+}
+void header(std::string& out, const char* field, int n) {
+  for (int i = 0; i < n; ++i) out += std::string(",") + field + "." + std::to_string(i);
+}
+
+}  // namespace
+
+Recorder::Recorder(std::string dir) : dir_(std::move(dir)) { std::filesystem::create_directories(dir_); }
+
+Recorder::~Recorder() { close(); }
+
+std::string Recorder::file_name(const std::string& topic) {
+  std::string name;
+  for (char c : topic.substr(topic.find_first_not_of('/'))) name += (c == '/') ? '.' : c;
+  return name + ".csv";
+}
+
+int Recorder::add_topic(const std::string& topic, MessageType type, int size, int aux) {
+  Stream s;
+  s.type = type;
+  std::string path = (std::filesystem::path(dir_) / file_name(topic)).string();
+  s.file = std::fopen(path.c_str(), "w");
+  if (!s.file) throw std::runtime_error("cannot write " + path);
+  std::string h = "t,seq";
+  switch (type) {
+    case MessageType::joint_state:
+      for (const char* f : {"position", "velocity", "acceleration", "effort"}) header(h, f, size);
+      break;
+    case MessageType::task_state:
+      for (const char* f : {"pose", "twist", "acceleration"}) header(h, f, size);
+      break;
+    case MessageType::actuator_command: header(h, "value", size); break;
+    case MessageType::sensor_frame:
+      header(h, "encoder_counts", size);
+      header(h, "load_cells", aux);
+      break;
+  }
+  s.buffer = h + "\n";
+  streams_.push_back(std::move(s));
+  return static_cast<int>(streams_.size() - 1);
+}
+
+void Recorder::append(int stream, const SlotBase& slot) {
+  Stream& s = streams_[static_cast<std::size_t>(stream)];
+  std::string& out = s.buffer;
+  char buf[40];
+  // t in seconds from integer ns: exact decimal, no rounding differences between runs.
+  std::int64_t ns = slot.stamp_ns;
+  int len = std::snprintf(buf, sizeof buf, "%s%lld.%09lld", ns < 0 ? "-" : "", static_cast<long long>(std::llabs(ns) / 1000000000),
+                          static_cast<long long>(std::llabs(ns) % 1000000000));
+  out.append(buf, static_cast<std::size_t>(len));
+  auto r = std::to_chars(buf, buf + sizeof buf, slot.seq);
+  out += ',';
+  out.append(buf, r.ptr);
+  switch (s.type) {
+    case MessageType::joint_state: {
+      const auto& m = static_cast<const Slot<JointState>&>(slot).value;
+      put_all(out, m.position); put_all(out, m.velocity); put_all(out, m.acceleration); put_all(out, m.effort);
+      break;
+    }
+    case MessageType::task_state: {
+      const auto& m = static_cast<const Slot<TaskState>&>(slot).value;
+      put_all(out, m.pose); put_all(out, m.twist); put_all(out, m.acceleration);
+      break;
+    }
+    case MessageType::actuator_command:
+      put_all(out, static_cast<const Slot<ActuatorCommand>&>(slot).value.value);
+      break;
+    case MessageType::sensor_frame: {
+      const auto& m = static_cast<const Slot<SensorFrame>&>(slot).value;
+      put_all(out, m.encoder_counts); put_all(out, m.load_cells);
+      break;
+    }
+  }
+  out += '\n';
+  if (out.size() > kFlushBytes) {
+    std::fwrite(out.data(), 1, out.size(), s.file);
+    out.clear();
+  }
+}
+
+void Recorder::flush() {
+  for (auto& s : streams_) {
+    if (!s.file) continue;
+    std::fwrite(s.buffer.data(), 1, s.buffer.size(), s.file);
+    s.buffer.clear();
+    std::fflush(s.file);
+  }
+}
+
+void Recorder::close() {
+  flush();
+  for (auto& s : streams_)
+    if (s.file) {
+      std::fclose(s.file);
+      s.file = nullptr;
+    }
+}
+
+}  // namespace servoflow

@@ -1,0 +1,146 @@
+// check, plugins and graph --dot: the read-only entry points of the CLI.
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "graph_builder.hpp"
+#include "node_logger.hpp"
+#include "servoflow/runner.hpp"
+
+namespace servoflow {
+
+GraphSpec load_for_run(const GraphOptions& opt) {
+  LoadOptions lo;
+  lo.variants = opt.variants;
+  lo.sets = opt.sets;
+  return load_graph(opt.graph_file, lo);
+}
+
+int check_graph(const GraphOptions& opt) {
+  PluginRegistry registry;
+  try {
+    BuiltGraph g = build_graph(load_for_run(opt), registry);
+    std::printf("%s: graph '%s' is valid: %zu nodes, %zu topics, base tick %g ms, %s, %g s\n", opt.graph_file.c_str(),
+                g.spec.name.c_str(), g.nodes.size(), g.topics.size(), g.base_period_ns * 1e-6,
+                g.spec.clock.mode == ClockMode::lockstep ? "lockstep" : "realtime", g.spec.clock.duration_ns * 1e-9);
+    std::printf("schedule:");
+    for (int i : g.schedule) std::printf(" %s", g.nodes[static_cast<std::size_t>(i)].spec->name.c_str());
+    std::printf("\n");
+    return kExitOk;
+  } catch (const GraphError& e) {
+    std::fputs(e.what(), stderr);
+    return kExitError;
+  }
+}
+
+namespace {
+
+std::string port_line(const PortSpec& p) {
+  std::string s = "    " + p.name + ": " + message_type_name(p.type) + "[" + std::to_string(p.size) + "]";
+  if (p.type == MessageType::sensor_frame) s += " + " + std::to_string(p.aux_size) + " load cells";
+  s += "  (" + canonical_unit(p.unit) + ")";
+  if (!p.required) s += " optional";
+  return s + "  " + p.description;
+}
+
+}  // namespace
+
+int print_plugins(const std::string& name) {
+  PluginRegistry registry;
+  std::vector<std::string> errors;
+  auto libs = registry.load_all(&errors);
+  for (const auto& e : errors) std::fprintf(stderr, "warning: %s\n", e.c_str());
+  if (name.empty()) {
+    std::printf("search path: %s\n", join(registry.search_path(), ":").c_str());
+    for (const auto& lib : libs) {
+      std::printf("\n%s  (%s)\n", lib->manifest->library, lib->path.c_str());
+      for (std::size_t i = 0; i < lib->manifest->count; ++i)
+        std::printf("  %-28s %s\n", lib->manifest->blocks[i].name, lib->manifest->blocks[i].description);
+    }
+    return kExitOk;
+  }
+  std::vector<std::string> all;
+  bool shown = false;
+  for (const auto& lib : libs) {
+    for (std::size_t i = 0; i < lib->manifest->count; ++i) {
+      const BlockFactory& f = lib->manifest->blocks[i];
+      all.push_back(f.name);
+      if (name != f.name && name != lib->manifest->library) continue;
+      shown = true;
+      BlockDescription d = describe_block(f);
+      std::printf("%s — %s\n  library: %s\n  role: %s, direct feedthrough: %s\n", f.name, f.description, lib->path.c_str(),
+                  role_name(d.role), d.feedthrough ? "yes" : "no (may close a feedback loop)");
+      if (!d.configure_error.empty())
+        std::printf("  (ports depend on parameters; with defaults: %s)\n", d.configure_error.c_str());
+      std::printf("  inputs:%s\n", d.inputs.empty() ? " none" : "");
+      for (const auto& p : d.inputs) std::printf("%s\n", port_line(p).c_str());
+      std::printf("  outputs:%s\n", d.outputs.empty() ? " none" : "");
+      for (const auto& p : d.outputs) std::printf("%s\n", port_line(p).c_str());
+      std::printf("  parameters:%s\n", d.params.empty() ? " none" : "");
+      for (const auto& p : d.params) {
+        std::string def = p.is_required ? "required" : "default " + p.default_text;
+        std::string unit = p.unit.empty() ? "" : " [" + p.unit + "]";
+        std::string choices = p.choices.empty() ? "" : " one of: " + join(p.choices, " | ");
+        std::printf("    %s: %s%s, %s%s  %s\n", p.key.c_str(), param_type_name(p.type), unit.c_str(), def.c_str(),
+                    choices.c_str(), p.description.c_str());
+      }
+      std::printf("\n");
+    }
+  }
+  if (!shown) {
+    std::fprintf(stderr, "error: no plugin or block named '%s'; %s\n", name.c_str(), valid_list(name, all).c_str());
+    return kExitError;
+  }
+  return kExitOk;
+}
+
+int print_graph_dot(const GraphOptions& opt, const std::string& out_file) {
+  PluginRegistry registry;
+  BuiltGraph g;
+  try {
+    g = build_graph(load_for_run(opt), registry);
+  } catch (const GraphError& e) {
+    std::fputs(e.what(), stderr);
+    return kExitError;
+  }
+  std::string dot = "digraph \"" + g.spec.name + "\" {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
+  std::map<std::string, std::vector<int>> by_process;
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) by_process[g.nodes[i].process].push_back(static_cast<int>(i));
+  for (const auto& [proc, members] : by_process) {
+    if (!proc.empty()) dot += "  subgraph \"cluster_" + proc + "\" {\n    label=\"process " + proc + "\";\n";
+    for (int i : members) {
+      const BuiltNode& n = g.nodes[static_cast<std::size_t>(i)];
+      char rate[64];
+      std::snprintf(rate, sizeof rate, "%g Hz", 1e9 / static_cast<double>(n.spec->period_ns));
+      dot += "    \"" + n.spec->name + "\" [shape=box, style=\"rounded,filled\", fillcolor=\"" +
+             (n.feedthrough ? "#dfe9f7" : "#f7e6d0") + "\", label=\"" + n.spec->name + "\\n" + n.spec->plugin + "\\n" +
+             rate + "\"];\n";
+    }
+    if (!proc.empty()) dot += "  }\n";
+  }
+  for (const auto& t : g.topics) {
+    dot += "  \"" + t.name + "\" [shape=ellipse, fontsize=10, label=\"" + t.name + "\\n" + message_type_name(t.spec.type) +
+           " (" + canonical_unit(t.spec.unit) + ")\"];\n";
+    if (t.writer >= 0) dot += "  \"" + g.nodes[static_cast<std::size_t>(t.writer)].spec->name + "\" -> \"" + t.name + "\";\n";
+    for (const auto& [ni, pi] : t.readers) {
+      (void)pi;
+      dot += "  \"" + t.name + "\" -> \"" + g.nodes[static_cast<std::size_t>(ni)].spec->name + "\";\n";
+    }
+  }
+  dot += "}\n";
+  if (out_file.empty() || out_file == "-") {
+    std::fputs(dot.c_str(), stdout);
+  } else {
+    std::ofstream f(out_file);
+    if (!f) {
+      std::fprintf(stderr, "error: cannot write %s\n", out_file.c_str());
+      return kExitError;
+    }
+    f << dot;
+  }
+  return kExitOk;
+}
+
+}  // namespace servoflow

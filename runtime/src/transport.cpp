@@ -1,0 +1,361 @@
+#include "transport.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include "servoflow_msgsPubSubTypes.h"
+#include "servoflow_msgsTypeObject.h"
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace servoflow {
+
+// --- conversions between SDK messages and the generated wire types ---------------------------
+
+namespace {
+
+template <class Vec, class Seq> void to_seq(const Vec& v, Seq& out) {
+  out.assign(v.data(), v.data() + v.size());
+}
+template <class Vec, class Seq> void from_seq(const Seq& s, Vec& out) {
+  int n = static_cast<int>(std::min<std::size_t>(s.size(), static_cast<std::size_t>(Vec::MaxRowsAtCompileTime)));
+  out.resize(n);
+  for (int i = 0; i < n; ++i) out[i] = s[static_cast<std::size_t>(i)];
+}
+
+void to_wire(const JointState& s, msg::JointState& d) {
+  to_seq(s.position, d.position());
+  to_seq(s.velocity, d.velocity());
+  to_seq(s.acceleration, d.acceleration());
+  to_seq(s.effort, d.effort());
+}
+void from_wire(const msg::JointState& d, JointState& s) {
+  from_seq(d.position(), s.position);
+  from_seq(d.velocity(), s.velocity);
+  from_seq(d.acceleration(), s.acceleration);
+  from_seq(d.effort(), s.effort);
+}
+void to_wire(const TaskState& s, msg::TaskState& d) {
+  to_seq(s.pose, d.pose());
+  to_seq(s.twist, d.twist());
+  to_seq(s.acceleration, d.acceleration());
+}
+void from_wire(const msg::TaskState& d, TaskState& s) {
+  from_seq(d.pose(), s.pose);
+  from_seq(d.twist(), s.twist);
+  from_seq(d.acceleration(), s.acceleration);
+}
+void to_wire(const ActuatorCommand& s, msg::ActuatorCommand& d) { to_seq(s.value, d.value()); }
+void from_wire(const msg::ActuatorCommand& d, ActuatorCommand& s) { from_seq(d.value(), s.value); }
+void to_wire(const SensorFrame& s, msg::SensorFrame& d) {
+  to_seq(s.encoder_counts, d.encoder_counts());
+  to_seq(s.load_cells, d.load_cells());
+}
+void from_wire(const msg::SensorFrame& d, SensorFrame& s) {
+  from_seq(d.encoder_counts(), s.encoder_counts);
+  from_seq(d.load_cells(), s.load_cells);
+}
+
+template <class T> struct WireOf;
+template <> struct WireOf<JointState> { using type = msg::JointState; using pubsub = msg::JointStatePubSubType; };
+template <> struct WireOf<TaskState> { using type = msg::TaskState; using pubsub = msg::TaskStatePubSubType; };
+template <> struct WireOf<ActuatorCommand> {
+  using type = msg::ActuatorCommand;
+  using pubsub = msg::ActuatorCommandPubSubType;
+};
+template <> struct WireOf<SensorFrame> { using type = msg::SensorFrame; using pubsub = msg::SensorFramePubSubType; };
+
+void set_unit(msg::ActuatorCommand& d, const std::string& unit) { d.unit(unit.substr(0, 7)); }
+template <class W> void set_unit(W&, const std::string&) {}
+
+fdds::DataWriterQos writer_qos(fdds::Publisher* pub, const QosSpec& q) {
+  fdds::DataWriterQos w = pub->get_default_datawriter_qos();
+  w.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  w.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  w.history().depth = q.depth;
+  w.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  return w;
+}
+
+fdds::DataReaderQos reader_qos(fdds::Subscriber* sub, const QosSpec& q) {
+  fdds::DataReaderQos r = sub->get_default_datareader_qos();
+  r.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  r.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  r.history().depth = q.depth;
+  r.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  return r;
+}
+
+// A writer with no matched reader skips serialisation: nobody can observe the sample (durability
+// is volatile), and it keeps a lockstep run fast. The match count comes from the listener, so the
+// check costs one atomic load.
+template <class T> class TypedWriter : public TopicWriter, public fdds::DataWriterListener {
+ public:
+  TypedWriter(fdds::Publisher* pub, fdds::Topic* topic, const QosSpec& qos, const std::string& source,
+              const std::string& unit)
+      : pub_(pub) {
+    writer_ = pub->create_datawriter(topic, writer_qos(pub, qos), this, fdds::StatusMask::publication_matched());
+    if (!writer_) throw std::runtime_error("DDS: cannot create a writer for " + topic->get_name());
+    wire_.header().source(source.substr(0, 31));
+    set_unit(wire_, unit);
+  }
+  ~TypedWriter() override {
+    writer_->set_listener(nullptr);
+    pub_->delete_datawriter(writer_);
+  }
+
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& info) override {
+    matched_.store(info.current_count, std::memory_order_relaxed);
+  }
+
+  void write(const SlotBase& slot) override {
+    if (matched_.load(std::memory_order_relaxed) == 0) return;
+    const auto& s = static_cast<const Slot<T>&>(slot);
+    wire_.header().seq(s.seq);
+    wire_.header().stamp_ns(s.stamp_ns);
+    to_wire(s.value, wire_);
+    writer_->write(&wire_);
+  }
+  int matched_readers() const override {
+    fdds::PublicationMatchedStatus st;
+    writer_->get_publication_matched_status(st);
+    return st.current_count;
+  }
+
+ private:
+  fdds::Publisher* pub_;
+  fdds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
+  typename WireOf<T>::type wire_;
+};
+
+// Samples are taken in the middleware's thread and queued, so a slow consumer never blocks a
+// writer in another process; the executor drains the queue on its own thread.
+template <class T> class TypedReader : public TopicReader, public fdds::DataReaderListener {
+ public:
+  TypedReader(fdds::Subscriber* sub, fdds::Topic* topic, const QosSpec& qos) : sub_(sub), keep_last_(!qos.keep_all) {
+    depth_ = static_cast<std::size_t>(qos.depth);
+    reader_ = sub->create_datareader(topic, reader_qos(sub, qos), this, fdds::StatusMask::data_available());
+    if (!reader_) throw std::runtime_error("DDS: cannot create a reader for " + topic->get_name());
+  }
+  ~TypedReader() override {
+    reader_->set_listener(nullptr);
+    sub_->delete_datareader(reader_);
+  }
+
+  void on_data_available(fdds::DataReader* r) override {
+    typename WireOf<T>::type wire;
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      Slot<T> s;
+      s.seq = wire.header().seq();
+      s.stamp_ns = wire.header().stamp_ns();
+      from_wire(wire, s.value);
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(s));
+      if (keep_last_ && queue_.size() > std::max<std::size_t>(depth_, 1)) queue_.pop_front();
+      cv_.notify_all();
+    }
+  }
+
+  bool take_next(SlotBase& slot) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (queue_.empty()) return false;
+    assign(slot, queue_.front());
+    queue_.pop_front();
+    return true;
+  }
+  bool take_latest(SlotBase& slot) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (queue_.empty()) return false;
+    assign(slot, queue_.back());
+    queue_.clear();
+    return true;
+  }
+  bool wait(std::chrono::nanoseconds timeout) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
+  }
+  int matched_writers() const override {
+    fdds::SubscriptionMatchedStatus st;
+    reader_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
+
+ private:
+  static void assign(SlotBase& dst, const Slot<T>& src) {
+    auto& d = static_cast<Slot<T>&>(dst);
+    d.value = src.value;
+    d.seq = src.seq;
+    d.stamp_ns = src.stamp_ns;
+  }
+
+  fdds::Subscriber* sub_;
+  fdds::DataReader* reader_ = nullptr;
+  bool keep_last_;
+  std::size_t depth_ = 1;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Slot<T>> queue_;
+};
+
+class DdsSync : public SyncChannel, public fdds::DataReaderListener {
+ public:
+  DdsSync(fdds::Publisher* pub, fdds::Subscriber* sub, fdds::Topic* topic) : pub_(pub), sub_(sub) {
+    fdds::DataWriterQos w = pub->get_default_datawriter_qos();
+    w.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    w.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    w.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    w.history().depth = 1;
+    writer_ = pub->create_datawriter(topic, w);
+    fdds::DataReaderQos r = sub->get_default_datareader_qos();
+    r.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    r.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    r.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    r.history().depth = 16;
+    reader_ = sub->create_datareader(topic, r, this, fdds::StatusMask::data_available());
+    if (!writer_ || !reader_) throw std::runtime_error("DDS: cannot create the lockstep sync channel");
+  }
+  ~DdsSync() override {
+    reader_->set_listener(nullptr);
+    sub_->delete_datareader(reader_);
+    pub_->delete_datawriter(writer_);
+  }
+  void announce(const std::string& process, long long tick) override {
+    msg::SyncToken t;
+    t.process(process.substr(0, 31));
+    t.tick(tick);
+    writer_->write(&t);
+  }
+  std::vector<std::pair<std::string, long long>> heard() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return {heard_.begin(), heard_.end()};
+  }
+  void on_data_available(fdds::DataReader* r) override {
+    msg::SyncToken t;
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      long long& v = heard_[t.process().to_string()];
+      v = std::max<long long>(v, t.tick());
+    }
+  }
+
+ private:
+  fdds::Publisher* pub_;
+  fdds::Subscriber* sub_;
+  fdds::DataWriter* writer_ = nullptr;
+  fdds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, long long> heard_;
+};
+
+}  // namespace
+
+// --- participant ------------------------------------------------------------------------------
+
+struct Transport::Impl {
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  std::map<std::string, fdds::Topic*> topics;
+
+  fdds::Topic* topic(const std::string& name, const std::string& type) {
+    auto it = topics.find(name);
+    if (it != topics.end()) {
+      if (it->second->get_type_name() != type)
+        throw std::runtime_error("DDS: topic " + name + " already has type " + it->second->get_type_name());
+      return it->second;
+    }
+    fdds::Topic* t = participant->create_topic(name, type, fdds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("DDS: cannot create topic " + name + " of type " + type);
+    topics[name] = t;
+    return t;
+  }
+};
+
+Transport::Transport(int domain, const std::string& participant_name) : impl_(std::make_unique<Impl>()) {
+  static std::once_flag types_once;
+  std::call_once(types_once, [] { registerservoflow_msgsTypes(); });  // type objects for tools
+  fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
+  pqos.name(participant_name);
+  // A shorter announcement period bounds how long a late joiner (a monitor, a second process) waits.
+  pqos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(0, 200000000);
+  impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pqos);
+  if (!impl_->participant) throw std::runtime_error("DDS: cannot create a participant on domain " + std::to_string(domain));
+  for (fdds::TypeSupport ts : {fdds::TypeSupport(new msg::JointStatePubSubType()),
+                              fdds::TypeSupport(new msg::TaskStatePubSubType()),
+                              fdds::TypeSupport(new msg::ActuatorCommandPubSubType()),
+                              fdds::TypeSupport(new msg::SensorFramePubSubType()),
+                              fdds::TypeSupport(new msg::SyncTokenPubSubType())}) {
+    ts.register_type(impl_->participant);
+  }
+  impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+}
+
+Transport::~Transport() {
+  if (impl_->participant) {
+    impl_->participant->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+  }
+}
+
+std::string Transport::dds_topic_name(const std::string& topic) { return "sf" + topic; }
+
+std::string Transport::dds_type_name(MessageType type) {
+  return std::string("servoflow::msg::") + message_type_name(type);
+}
+
+std::unique_ptr<TopicWriter> Transport::make_writer(const std::string& topic, MessageType type, const QosSpec& qos,
+                                                    const std::string& source, const std::string& unit) {
+  fdds::Topic* t = impl_->topic(dds_topic_name(topic), dds_type_name(type));
+  switch (type) {
+    case MessageType::joint_state: return std::make_unique<TypedWriter<JointState>>(impl_->publisher, t, qos, source, unit);
+    case MessageType::task_state: return std::make_unique<TypedWriter<TaskState>>(impl_->publisher, t, qos, source, unit);
+    case MessageType::actuator_command:
+      return std::make_unique<TypedWriter<ActuatorCommand>>(impl_->publisher, t, qos, source, unit);
+    case MessageType::sensor_frame: return std::make_unique<TypedWriter<SensorFrame>>(impl_->publisher, t, qos, source, unit);
+  }
+  return nullptr;
+}
+
+std::unique_ptr<TopicReader> Transport::make_reader(const std::string& topic, MessageType type, const QosSpec& qos) {
+  fdds::Topic* t = impl_->topic(dds_topic_name(topic), dds_type_name(type));
+  switch (type) {
+    case MessageType::joint_state: return std::make_unique<TypedReader<JointState>>(impl_->subscriber, t, qos);
+    case MessageType::task_state: return std::make_unique<TypedReader<TaskState>>(impl_->subscriber, t, qos);
+    case MessageType::actuator_command: return std::make_unique<TypedReader<ActuatorCommand>>(impl_->subscriber, t, qos);
+    case MessageType::sensor_frame: return std::make_unique<TypedReader<SensorFrame>>(impl_->subscriber, t, qos);
+  }
+  return nullptr;
+}
+
+std::unique_ptr<SyncChannel> Transport::make_sync(const std::string& graph_name) {
+  fdds::Topic* t = impl_->topic("sf_sync/" + graph_name, "servoflow::msg::SyncToken");
+  return std::make_unique<DdsSync>(impl_->publisher, impl_->subscriber, t);
+}
+
+}  // namespace servoflow

@@ -1,0 +1,67 @@
+#pragma once
+// DDS transport: one DomainParticipant per process, a topic per graph edge. Only this file pair
+// and the tools include Fast DDS headers; the executor sees writers and readers of SDK slots.
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph_spec.hpp"
+#include "servoflow/messages.hpp"
+#include "servoflow/ports.hpp"
+
+namespace servoflow {
+
+class TopicWriter {
+ public:
+  virtual ~TopicWriter() = default;
+  // Publishes the slot's value with its seq and stamp. Never blocks for long (reliable writers
+  // may wait up to the QoS blocking time when a reader's history is full).
+  virtual void write(const SlotBase& slot) = 0;
+  virtual int matched_readers() const = 0;
+};
+
+class TopicReader {
+ public:
+  virtual ~TopicReader() = default;
+  // Moves the oldest unread sample into `slot` (value, seq, stamp); false if none is queued.
+  virtual bool take_next(SlotBase& slot) = 0;
+  // Moves the newest sample into `slot`, dropping older ones; false if none is queued.
+  virtual bool take_latest(SlotBase& slot) = 0;
+  // Blocks until a sample is queued or the timeout passes; true if one is queued.
+  virtual bool wait(std::chrono::nanoseconds timeout) = 0;
+  virtual int matched_writers() const = 0;
+};
+
+// Readiness of the processes of one graph (lockstep start barrier).
+class SyncChannel {
+ public:
+  virtual ~SyncChannel() = default;
+  virtual void announce(const std::string& process, long long tick) = 0;
+  // Processes heard from so far (with the highest tick each announced).
+  virtual std::vector<std::pair<std::string, long long>> heard() = 0;
+};
+
+class Transport {
+ public:
+  Transport(int domain, const std::string& participant_name);
+  ~Transport();
+  Transport(const Transport&) = delete;
+  Transport& operator=(const Transport&) = delete;
+
+  std::unique_ptr<TopicWriter> make_writer(const std::string& topic, MessageType type, const QosSpec& qos,
+                                           const std::string& source, const std::string& unit);
+  std::unique_ptr<TopicReader> make_reader(const std::string& topic, MessageType type, const QosSpec& qos);
+  std::unique_ptr<SyncChannel> make_sync(const std::string& graph_name);
+
+  // DDS topic name for a graph topic ("/motor/voltage" -> "sf/motor/voltage").
+  static std::string dds_topic_name(const std::string& topic);
+  static std::string dds_type_name(MessageType type);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace servoflow

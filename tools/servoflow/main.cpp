@@ -1,0 +1,104 @@
+// servoflow: run, check, inspect and draw dataflow graphs.
+// Exit codes: 0 success, 1 graph or runtime error, 2 usage error.
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <string>
+
+#include "servoflow/runner.hpp"
+
+namespace {
+
+void add_graph_options(CLI::App* cmd, servoflow::GraphOptions& o) {
+  cmd->add_option("graph", o.graph_file, "graph YAML file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--variant,-V", o.variants, "apply a named variant of the graph (repeatable, in order)");
+  cmd->add_option("--set,-s", o.sets, "override a parameter: node.param=value (YAML value; repeatable); "
+                                      "also clock.period=1ms, clock.duration=5s, clock.mode=realtime");
+}
+
+void print_report(const servoflow::RunReport& r, bool realtime) {
+  double rtf = r.wall_s > 0 ? r.simulated_s / r.wall_s : 0;
+  std::fprintf(stderr, "run: %s; %.3f s simulated in %.3f s wall (%.1fx real time)\n", r.message.c_str(), r.simulated_s,
+               r.wall_s, rtf);
+  if (!realtime) return;
+  std::fprintf(stderr, "  %10s %10s %9s %12s %12s %12s\n", "group", "ticks", "overruns", "jitter mean", "jitter p99",
+               "jitter max");
+  for (const auto& g : r.groups)
+    std::fprintf(stderr, "  %7.0f Hz %10lld %9lld %9.1f us %9.1f us %9.1f us\n", g.rate_hz,
+                 static_cast<long long>(g.ticks), static_cast<long long>(g.overruns), g.jitter_mean_us,
+                 g.jitter_p99_us, g.jitter_max_us);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("servoflow"));
+  spdlog::set_pattern("%^[%l]%$ %v");
+
+  CLI::App app{"servoflow: component dataflow for model-based motor control.\n"
+               "Blocks are plugins, edges are Fast DDS topics, graphs are YAML files."};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "help for every command");
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "debug | info | warn | error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+
+  servoflow::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "run a graph (lockstep simulation or realtime)");
+  add_graph_options(run_cmd, run);
+  run_cmd->add_option("--process,-p", run.process, "run only this process's nodes (see the graph's processes map)");
+  run_cmd->add_option("--record,-r", run.record_dir, "write one CSV per topic and run.yaml into this folder");
+  run_cmd->add_option("--record-topic", run.record_topics, "record only these topics (repeatable)");
+  run_cmd->add_option("--mode", run.mode, "override clock.mode")->check(CLI::IsMember({"lockstep", "realtime"}));
+  run_cmd->add_option("--duration", run.duration_s, "override clock.duration, seconds");
+  run_cmd->add_option("--domain", run.domain, "DDS domain id (default: the graph's, else 0)");
+  run_cmd->add_flag("--no-progress", [&](std::int64_t) { run.progress = false; }, "no progress line");
+  run_cmd->add_flag("--fifo", run.realtime_fifo, "realtime: SCHED_FIFO priority 80 for the executor thread");
+  run_cmd->add_flag("--mlock", run.lock_memory, "realtime: lock all memory (mlockall)");
+  run_cmd->add_option("--cpu", run.cpu, "realtime: pin the executor thread to this CPU");
+
+  servoflow::GraphOptions check;
+  auto* check_cmd = app.add_subcommand("check", "load and validate a graph without running it");
+  add_graph_options(check_cmd, check);
+
+  std::string plugin_name;
+  auto* plugins_cmd = app.add_subcommand("plugins", "list plugins and their blocks; with NAME, its ports and parameters");
+  plugins_cmd->add_option("name", plugin_name, "a block name (control.pid) or a library name (control)");
+
+  servoflow::GraphOptions dot;
+  std::string dot_out;
+  bool dot_flag = false;
+  auto* graph_cmd = app.add_subcommand("graph", "print a graph's nodes and topics");
+  add_graph_options(graph_cmd, dot);
+  graph_cmd->add_flag("--dot", dot_flag, "Graphviz output (the default and only format)");
+  graph_cmd->add_option("--out,-o", dot_out, "write to this file instead of stdout");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : servoflow::kExitUsage;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  if (*run_cmd) {
+    std::string cl;
+    for (int i = 0; i < argc; ++i) cl += (i ? " " : "") + std::string(argv[i]);
+    run.command_line = cl;
+    servoflow::RunReport r = servoflow::run_graph(run);
+    if (r.exit_code != servoflow::kExitOk && r.wall_s == 0) {
+      std::fputs(r.message.c_str(), stderr);
+      if (!r.message.empty() && r.message.back() != '\n') std::fputc('\n', stderr);
+      return r.exit_code;
+    }
+    print_report(r, run.mode == "realtime" || (!r.groups.empty() && r.groups[0].jitter_max_us > 0));
+    return r.exit_code;
+  }
+  if (*check_cmd) return servoflow::check_graph(check);
+  if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
+  if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
+  return servoflow::kExitUsage;
+}
