@@ -1,0 +1,69 @@
+#include "plants/two_link_plant.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace servoflow::plants {
+
+TwoLinkPlant::TwoLinkPlant(const TwoLinkPlantConfig& config)
+    : config_(config),
+      arm_(config.arm),
+      motors_{motor::ThirdOrderMotor(config.motors[0]), motor::ThirdOrderMotor(config.motors[1])} {
+  if (!(config.step > 0.0) || !std::isfinite(config.step)) {
+    throw std::invalid_argument("TwoLinkPlantConfig: step must be finite and > 0 (s), got " +
+                                std::to_string(config.step));
+  }
+  for (int j = 0; j < 2; ++j) {
+    rotor_inertia_(j) = motors_[j].reflected_inertia();
+    rotor_damping_(j) = motors_[j].reflected_damping();
+    torque_constant_(j) = motors_[j].load_torque_constant();
+    back_emf_(j) = motors_[j].load_back_emf_constant();
+  }
+}
+
+TwoLinkPlant::Outputs TwoLinkPlant::outputs(const State& s) const {
+  Outputs o;
+  const Vector2 motor_torque =
+      torque_constant_.cwiseProduct(s.i) - rotor_damping_.cwiseProduct(s.qd);
+  o.qdd = arm_.forward_dynamics(s.q, s.qd, motor_torque, rotor_inertia_);
+  // What the arm takes from the gear: the motor torque less what accelerates the rotor, which
+  // equals M q̈ + C q̇ + G by construction.
+  o.tau = motor_torque - rotor_inertia_.cwiseProduct(o.qdd);
+  return o;
+}
+
+TwoLinkPlant::State TwoLinkPlant::derivative(const State& s, const Vector2& v, Outputs* out) const {
+  const Outputs o = outputs(s);
+  State ds;
+  ds.q = s.qd;
+  ds.qd = o.qdd;
+  for (int j = 0; j < 2; ++j) {
+    const auto& m = config_.motors[static_cast<size_t>(j)];
+    ds.i(j) = (v(j) - m.R * s.i(j) - back_emf_(j) * s.qd(j)) / m.L;
+  }
+  if (out) *out = o;
+  return ds;
+}
+
+void TwoLinkPlant::step(State& s, const Vector2& v, double h) const {
+  const State k1 = derivative(s, v);
+  const State k2 = derivative(axpy(s, 0.5 * h, k1), v);
+  const State k3 = derivative(axpy(s, 0.5 * h, k2), v);
+  const State k4 = derivative(axpy(s, h, k3), v);
+  combine(s, h, k1, k2, k3, k4);
+}
+
+TwoLinkPlant::State TwoLinkPlant::consistent_state(const Vector2& q, const Vector2& qd,
+                                                   const Vector2& qdd) const {
+  State s;
+  s.q = q;
+  s.qd = qd;
+  const Vector2 tau = arm_.inverse_dynamics(q, qd, qdd);
+  for (int j = 0; j < 2; ++j) {
+    s.i(j) = motors_[j].current(Eigen::Vector3d(q(j), qd(j), qdd(j)), tau(j));
+  }
+  return s;
+}
+
+}  // namespace servoflow::plants
