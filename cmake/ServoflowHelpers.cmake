@@ -68,3 +68,13 @@ function(servoflow_add_plugin name)
   target_link_options(${target} PRIVATE -Wl,--no-undefined)
   install(TARGETS ${target} LIBRARY DESTINATION lib/servoflow/plugins)
 endfunction()
+
+# servoflow_plugin_family([DEPS ...])
+# Called from plugins/<family>/CMakeLists.txt: every .cpp there goes into libservoflow_<family>.so,
+# the library the loader opens for block names "<family>.*".
+function(servoflow_plugin_family)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  get_filename_component(family ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  servoflow_add_plugin(${family} SOURCES ${sources} DEPS ${ARG_DEPS})
+endfunction()

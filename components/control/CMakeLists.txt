@@ -1,1 +1,1 @@
-servoflow_component_family()
+servoflow_component_family(DEPS servoflow::motor)

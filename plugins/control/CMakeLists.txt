@@ -1,1 +1,1 @@
-servoflow_add_plugin(control SOURCES pid_block.cpp DEPS servoflow::control)
+servoflow_plugin_family(DEPS servoflow::control)

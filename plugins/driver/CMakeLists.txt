@@ -1,1 +1,1 @@
-servoflow_add_plugin(driver SOURCES sim_driver.cpp DEPS servoflow::motor)
+servoflow_plugin_family(DEPS servoflow::motor)

@@ -1,1 +1,1 @@
-servoflow_add_plugin(estimator SOURCES encoder_estimator.cpp DEPS servoflow::estimation)
+servoflow_plugin_family(DEPS servoflow::estimation)

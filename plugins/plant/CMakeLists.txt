@@ -1,1 +1,1 @@
-servoflow_add_plugin(plant SOURCES dc_motor_plant.cpp DEPS servoflow::motor servoflow::estimation)
+servoflow_plugin_family(DEPS servoflow::motor servoflow::estimation)

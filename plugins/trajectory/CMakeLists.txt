@@ -1,1 +1,1 @@
-servoflow_add_plugin(trajectory SOURCES trajectory_blocks.cpp DEPS servoflow::trajectory)
+servoflow_plugin_family(DEPS servoflow::trajectory)
