@@ -405,6 +405,9 @@ RunReport Executor::run() {
     }
   }
 
+  spdlog::info("running '{}'{} in {} mode: {} nodes, {} s{}", g_.spec.name,
+               opt_.process.empty() ? "" : " (process " + opt_.process + ")", lockstep_ ? "lockstep" : "realtime",
+               order_.size(), duration_ns_ * 1e-9, recorder_ ? ", recording to " + recorder_->dir() : "");
   const std::int64_t base = g_.base_period_ns;
   const std::int64_t instants = duration_ns_ / base;  // t = 0 .. duration inclusive
   for (auto& gacc : groups_)

@@ -107,6 +107,7 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
       bn.handle = registry.create(ns.plugin);
     } catch (const PluginError& e) {
       diag.error(location_of(file, g.spec.resolved["nodes"][ns.name]["plugin"]), ns.name, "plugin", e.what());
+      bn.failed = true;
       continue;
     }
     Block& block = *bn.handle.block;
@@ -116,6 +117,7 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
     bind_params(schema, ns, g.spec, param_diag);
     if (!param_diag.ok()) {
       diag.append(param_diag);
+      bn.failed = true;
       continue;
     }
     CollectingContext ctx(ns.name, *bn.logger, ns.period_ns * 1e-9, bn.inputs, bn.outputs);
@@ -123,6 +125,7 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
       block.configure(ctx);
     } catch (const std::exception& e) {
       diag.error(ns.where, ns.name, "", std::string("configure failed: ") + e.what());
+      bn.failed = true;
       continue;
     }
     bn.role = block.role();
@@ -135,6 +138,7 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
 
   // 2. Map ports to topics; every mapping must name a declared port.
   std::map<std::string, int> topic_index;
+  std::set<std::string> unchecked;  // topics touched by a failed node
   auto topic_of = [&](const std::string& name) -> TopicInfo& {
     auto it = topic_index.find(name);
     if (it == topic_index.end()) {
@@ -146,8 +150,12 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
   };
   for (std::size_t i = 0; i < g.nodes.size(); ++i) {
     BuiltNode& bn = g.nodes[i];
-    if (!bn.handle.block) continue;
     const NodeSpec& ns = *bn.spec;
+    if (bn.failed) {  // its topics exist as far as the graph says; their types are unknown
+      for (const auto& m : ns.outputs) unchecked.insert(m.topic);
+      for (const auto& m : ns.inputs) unchecked.insert(m.topic);
+      continue;
+    }
     for (const auto& m : ns.outputs) {
       auto it = std::find_if(bn.outputs.begin(), bn.outputs.end(), [&](auto& p) { return p.spec.name == m.port; });
       if (it == bn.outputs.end()) {
@@ -169,7 +177,7 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
   }
   for (std::size_t i = 0; i < g.nodes.size(); ++i) {
     BuiltNode& bn = g.nodes[i];
-    if (!bn.handle.block) continue;
+    if (bn.failed) continue;
     const NodeSpec& ns = *bn.spec;
     for (const auto& m : ns.inputs) {
       auto it = std::find_if(bn.inputs.begin(), bn.inputs.end(), [&](auto& p) { return p.spec.name == m.port; });
@@ -192,6 +200,7 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
   for (const auto& t : g.topics)
     if (t.writer >= 0) written.push_back(t.name);
   for (const auto& t : g.topics) {
+    if (unchecked.count(t.name)) continue;
     for (const auto& [ni, pi] : t.readers) {
       const BuiltNode& reader = g.nodes[static_cast<std::size_t>(ni)];
       const DeclaredPort& in = reader.inputs[static_cast<std::size_t>(pi)];

@@ -31,6 +31,7 @@ struct BuiltNode {
   std::vector<DeclaredPort> outputs;
   Role role = Role::generic;
   bool feedthrough = true;
+  bool failed = false;           // its plugin, parameters or configure() failed: no further checks
   std::string process;
   int order = 0;                 // position in the global schedule
 };

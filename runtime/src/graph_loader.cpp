@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "graph_spec.hpp"
@@ -102,6 +103,16 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
+// The commonest YAML trap in graph files: ${ref} inside a {flow: map} must be quoted.
+std::string flow_hint(const std::string& path, int line0) {
+  std::ifstream in(path);
+  std::string line;
+  for (int i = 0; i <= line0 + 1 && std::getline(in, line); ++i)
+    if (i >= line0 - 1 && line.find("${") != std::string::npos && line.find('{') < line.find("${"))
+      return " (a ${...} reference inside { } must be quoted: \"${a.b}\", or use block style)";
+  return "";
+}
+
 class Loader {
  public:
   explicit Loader(Diagnostics& d) : diag_(d) {}
@@ -114,7 +125,7 @@ class Loader {
     try {
       return YAML::LoadFile(path);
     } catch (const YAML::ParserException& e) {
-      diag_.error({path, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax: " + e.msg);
+      diag_.error({path, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax: " + e.msg + flow_hint(path, e.mark.line));
     } catch (const YAML::BadFile&) {
       diag_.error(from, "", "", "cannot read '" + path + "'");
     }
@@ -169,6 +180,22 @@ class Loader {
  private:
   Diagnostics& diag_;
 };
+
+// A copy with no source marks, so errors about it say "<command line>" rather than a bogus 1:1.
+YAML::Node unmarked_copy(const YAML::Node& n) {
+  if (n.IsScalar()) return YAML::Node(n.Scalar());
+  if (n.IsSequence()) {
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (const auto& item : n) out.push_back(unmarked_copy(item));
+    return out;
+  }
+  if (n.IsMap()) {
+    YAML::Node out(YAML::NodeType::Map);
+    for (auto it = n.begin(); it != n.end(); ++it) out[it->first.Scalar()] = unmarked_copy(it->second);
+    return out;
+  }
+  return YAML::Node(YAML::NodeType::Null);
+}
 
 // Overlay `src` onto `dst` (maps merge key by key, null removes, anything else replaces).
 void overlay(YAML::Node dst, const YAML::Node& src) {
@@ -276,7 +303,7 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
     std::string rest = s.substr(dot + 1, eq - dot - 1);
     YAML::Node value;
     try {
-      value = YAML::Load(s.substr(eq + 1));
+      value = unmarked_copy(YAML::Load(s.substr(eq + 1)));
     } catch (const YAML::Exception& e) {
       diag.error({}, "", s, "value is not valid YAML: " + e.msg);
       continue;

@@ -1,0 +1,31 @@
+# Runtime tests: graph loader, parameter binding, plugin loader, validator, executor, CLI.
+# Test plugins go to <build>/test_plugins so they never show up in a user's plugin listing.
+set(test_plugin_dir ${CMAKE_BINARY_DIR}/test_plugins)
+
+servoflow_add_plugin(test SOURCES plugins/test_blocks.cpp)
+set_target_properties(servoflow_plugin_test PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir})
+
+add_library(servoflow_plugin_nomanifest MODULE plugins/no_manifest.cpp)
+set_target_properties(servoflow_plugin_nomanifest PROPERTIES OUTPUT_NAME servoflow_nomanifest
+                      LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir})
+
+# Built as if against another SDK: same headers, a different ABI version.
+add_library(servoflow_plugin_wrongabi MODULE plugins/wrong_abi.cpp)
+target_include_directories(servoflow_plugin_wrongabi PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include)
+target_link_libraries(servoflow_plugin_wrongabi PRIVATE Eigen3::Eigen)
+target_compile_definitions(servoflow_plugin_wrongabi PRIVATE SERVOFLOW_ABI_VERSION=0x1ULL)
+set_target_properties(servoflow_plugin_wrongabi PROPERTIES OUTPUT_NAME servoflow_wrongabi
+                      LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir})
+
+file(GLOB runtime_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(test_runtime ${runtime_tests})
+target_include_directories(test_runtime PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+target_link_libraries(test_runtime PRIVATE servoflow::runtime yaml-cpp GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_runtime PRIVATE
+  SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SERVOFLOW_TEST_PLUGIN_DIR="${test_plugin_dir}"
+  SERVOFLOW_BINARY="$<TARGET_FILE:servoflow>")
+add_dependencies(test_runtime servoflow servoflow_plugin_test servoflow_plugin_nomanifest servoflow_plugin_wrongabi)
+gtest_discover_tests(test_runtime
+  PROPERTIES LABELS runtime ENVIRONMENT "SERVOFLOW_PLUGIN_PATH=${test_plugin_dir}"
+  DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,203 @@
+// Graph loading and validation: every file in graphs/bad/ must fail with the messages its
+// "# expect:" lines give (file:line:column, node, key, what is valid); good graphs must load with
+// variants, overrides and includes applied.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "graph_builder.hpp"
+#include "graph_spec.hpp"
+
+namespace fs = std::filesystem;
+using namespace servoflow;
+
+namespace {
+
+const fs::path kGraphs = fs::path(SERVOFLOW_SOURCE_DIR) / "tests/runtime/graphs";
+
+// "# expect: TEXT" must appear in the errors; "# expect-not: TEXT" must not (no follow-on noise).
+std::vector<std::string> expectations(const fs::path& file, const std::string& tag = "# expect: ") {
+  std::vector<std::string> out;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(tag, 0) == 0) out.push_back(line.substr(tag.size()));
+  return out;
+}
+
+// Loads and builds; returns the diagnostics text ("" if the graph is valid).
+std::string errors_of(const std::string& file, const LoadOptions& opt = {}) {
+  PluginRegistry registry({SERVOFLOW_TEST_PLUGIN_DIR});
+  try {
+    build_graph(load_graph(file, opt), registry);
+  } catch (const GraphError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class BadGraph : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BadGraph, FailsWithTheExpectedMessages) {
+  fs::path file = kGraphs / "bad" / GetParam();
+  std::vector<std::string> expected = expectations(file);
+  ASSERT_FALSE(expected.empty()) << file << " has no '# expect:' line";
+  // Paths in messages are as given: relative to the working directory of the test.
+  std::string text = errors_of(fs::relative(file).string());
+  ASSERT_FALSE(text.empty()) << file << " loaded without an error";
+  for (const auto& e : expected) EXPECT_NE(text.find(e), std::string::npos) << "missing: " << e << "\nin:\n" << text;
+  for (const auto& e : expectations(file, "# expect-not: "))
+    EXPECT_EQ(text.find(e), std::string::npos) << "unexpected: " << e << "\nin:\n" << text;
+}
+
+std::vector<std::string> bad_files() {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(kGraphs / "bad"))
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, BadGraph, ::testing::ValuesIn(bad_files()), [](const auto& info) {
+  std::string n = info.param.substr(0, info.param.size() - 5);
+  return n;
+});
+
+fs::path write_temp(const std::string& name, const std::string& text) {
+  fs::path dir = fs::temp_directory_path() / "servoflow_test_graphs";
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+const char* kGood = R"(
+graph: good
+include: [)" SERVOFLOW_SOURCE_DIR R"(/tests/runtime/graphs/definitions.yaml]
+clock: {mode: lockstep, period: 1ms, duration: 0.5s}
+nodes:
+  src:
+    plugin: test.source
+    params: {slope: 2.0, offset: "${robot.offset}"}
+    outputs: {out: /x}
+  g:
+    plugin: test.gain
+    rate: 500Hz
+    params: {gain: "${robot.gain}"}
+    inputs: {in: /x}
+    outputs: {out: /y}
+variants:
+  fast:
+    clock: {period: 0.5ms}
+    nodes:
+      g: {params: {gain: 5.0}}
+  swap:
+    nodes:
+      g: {plugin: test.delay}
+  remove:
+    nodes:
+      g: null
+)";
+
+TEST(GraphLoader, ParsesClockRatesAndIncludes) {
+  fs::path f = write_temp("good.yaml", kGood);
+  GraphSpec g = load_graph(f.string());
+  EXPECT_EQ(g.name, "good");
+  EXPECT_EQ(g.clock.period_ns, 1'000'000);
+  EXPECT_EQ(g.clock.duration_ns, 500'000'000);
+  ASSERT_EQ(g.nodes.size(), 2u);
+  EXPECT_EQ(g.nodes[0].period_ns, 1'000'000);  // the clock period when no rate is given
+  EXPECT_EQ(g.nodes[1].period_ns, 2'000'000);  // 500 Hz
+  EXPECT_TRUE(g.definitions.root["robot"]);
+}
+
+TEST(GraphLoader, VariantsOverlayInOrder) {
+  fs::path f = write_temp("good.yaml", kGood);
+  GraphSpec g = load_graph(f.string(), LoadOptions{{"fast"}, {}});
+  EXPECT_EQ(g.clock.period_ns, 500'000);
+  EXPECT_EQ(g.clock.duration_ns, 500'000'000);  // untouched keys survive the overlay
+  EXPECT_EQ(g.nodes[1].params["gain"].as<double>(), 5.0);
+  EXPECT_EQ(g.nodes[1].plugin, "test.gain");
+
+  GraphSpec s = load_graph(f.string(), LoadOptions{{"swap"}, {}});
+  EXPECT_EQ(s.nodes[1].plugin, "test.delay");
+  EXPECT_TRUE(s.nodes[1].params.IsNull()) << "a new plugin starts with fresh params";
+
+  GraphSpec r = load_graph(f.string(), LoadOptions{{"remove"}, {}});
+  EXPECT_EQ(r.nodes.size(), 1u);
+}
+
+TEST(GraphLoader, UnknownVariantListsTheValidOnes) {
+  fs::path f = write_temp("good.yaml", kGood);
+  try {
+    load_graph(f.string(), LoadOptions{{"fsat"}, {}});
+    FAIL() << "expected an error";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("no variant 'fsat'; did you mean 'fast'? valid: fast, swap, remove"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(GraphLoader, SetOverridesAreYamlTyped) {
+  fs::path f = write_temp("good.yaml", kGood);
+  GraphSpec g = load_graph(f.string(), LoadOptions{{}, {"g.gain=7", "src.nested.deep=[1, 2]", "clock.duration=2s"}});
+  EXPECT_EQ(g.nodes[1].params["gain"].as<double>(), 7.0);
+  EXPECT_EQ(g.nodes[0].params["nested"]["deep"].size(), 2u);
+  EXPECT_EQ(g.clock.duration_ns, 2'000'000'000);
+  EXPECT_EQ(g.nodes[0].params["slope"].as<double>(), 2.0) << "siblings of an override survive";
+
+  try {
+    load_graph(f.string(), LoadOptions{{}, {"gg.gain=1"}});
+    FAIL();
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set names no node 'gg'; did you mean 'g'?"), std::string::npos) << e.what();
+  }
+  // An override that is the wrong type is reported as coming from the command line.
+  std::string text = errors_of(f.string(), LoadOptions{{}, {"g.gain=high"}});
+  EXPECT_NE(text.find("<command line>: error: node 'g': key 'gain': expected number, found 'high'"), std::string::npos)
+      << text;
+}
+
+TEST(GraphLoader, DurationsAndRates) {
+  std::int64_t ns = 0;
+  EXPECT_TRUE(parse_duration_ns("200ms", ns));
+  EXPECT_EQ(ns, 200'000'000);
+  EXPECT_TRUE(parse_duration_ns("0.2 s", ns));
+  EXPECT_EQ(ns, 200'000'000);
+  EXPECT_TRUE(parse_duration_ns("5", ns));
+  EXPECT_EQ(ns, 5'000'000'000);
+  EXPECT_FALSE(parse_duration_ns("5 parsecs", ns));
+  EXPECT_FALSE(parse_duration_ns("-1s", ns));
+  EXPECT_TRUE(parse_rate_period_ns("10kHz", ns));
+  EXPECT_EQ(ns, 100'000);
+  EXPECT_TRUE(parse_rate_period_ns("100 Hz", ns));
+  EXPECT_EQ(ns, 10'000'000);
+  EXPECT_FALSE(parse_rate_period_ns("0Hz", ns));
+}
+
+TEST(Validator, ScheduleRunsBlocksWithoutFeedthroughFirstInALoop) {
+  fs::path f = write_temp("loop.yaml", R"(
+nodes:
+  g: {plugin: test.gain, inputs: {in: /d}, outputs: {out: /g}}
+  d: {plugin: test.delay, inputs: {in: /g}, outputs: {out: /d}}
+)");
+  PluginRegistry registry({SERVOFLOW_TEST_PLUGIN_DIR});
+  BuiltGraph b = build_graph(load_graph(f.string()), registry);
+  ASSERT_EQ(b.schedule.size(), 2u);
+  EXPECT_EQ(b.nodes[static_cast<std::size_t>(b.schedule[0])].spec->name, "d");
+  EXPECT_EQ(b.nodes[static_cast<std::size_t>(b.schedule[1])].spec->name, "g");
+}
+
+TEST(Validator, CanonicalUnits) {
+  EXPECT_EQ(canonical_unit("N m"), "N*m");
+  EXPECT_EQ(canonical_unit("Nm"), "N*m");
+  EXPECT_EQ(canonical_unit("N\xC2\xB7m"), "N*m");
+  EXPECT_EQ(canonical_unit(""), "1");
+  EXPECT_NE(canonical_unit("rad"), canonical_unit("rad/s"));
+}
+
+}  // namespace

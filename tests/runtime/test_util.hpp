@@ -1,0 +1,105 @@
+#pragma once
+// Helpers for runtime tests: CSV reading and running the servoflow binary as a child process.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace servoflow::test {
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+inline Csv read_csv(const std::filesystem::path& file) {
+  Csv c;
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line)) return c;
+  std::stringstream h(line);
+  for (std::string f; std::getline(h, f, ',');) c.header.push_back(f);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream s(line);
+    for (std::string f; std::getline(s, f, ',');) row.push_back(std::stod(f));
+    c.rows.push_back(std::move(row));
+  }
+  return c;
+}
+
+inline std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A child process running `servoflow ARGS...`, its stderr on a pipe.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& args) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
+    posix_spawn_file_actions_addclose(&fa, fds[0]);
+    std::vector<std::string> all{SERVOFLOW_BINARY};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn(&pid_, SERVOFLOW_BINARY, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(fds[1]);
+    err_fd_ = fds[0];
+  }
+  ~Child() {
+    if (pid_ > 0 && !waited_) {
+      kill(pid_, SIGKILL);
+      wait();
+    }
+    if (err_fd_ >= 0) close(err_fd_);
+  }
+  // Reads stderr until `text` appears (true) or the child closes it (false). Blocks; no sleeps.
+  bool wait_for(const std::string& text) {
+    char buf[512];
+    while (err_.find(text) == std::string::npos) {
+      ssize_t n = read(err_fd_, buf, sizeof buf);
+      if (n <= 0) return false;
+      err_.append(buf, static_cast<std::size_t>(n));
+    }
+    return true;
+  }
+  void signal(int s) { kill(pid_, s); }
+  int wait() {
+    wait_for("\x01never\x01");  // drain stderr to EOF
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    waited_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  const std::string& err() const { return err_; }
+
+ private:
+  pid_t pid_ = -1;
+  int err_fd_ = -1;
+  bool waited_ = false;
+  std::string err_;
+};
+
+}  // namespace servoflow::test
