@@ -1,3 +1,4 @@
+#include <dynamics/cable_platform.hpp>
 #include <kinematics/cable_robot.hpp>
 
 #include "alloc_counter.hpp"
@@ -210,9 +211,11 @@ TEST(CableRobot, RejectsBadGeometry) {
   EXPECT_THROW(CableRobot(g, icasbot_home_pose()), std::invalid_argument);
 }
 
+// Covers the dynamics header's per-call functions too.
 TEST(CableRobot, PerCallFunctionsDoNotAllocate) {
   const CableRobot robot = icasbot();
   const CableForwardKinematics fk(robot);
+  const servoflow::dynamics::CablePlatform platform;
   Eigen::VectorXd q(6), beta(6), bd(6), bdd(6);
   MatrixX6d s(6, 6), sd(6, 6);
   Eigen::Matrix<double, 6, 6> s_fixed;
@@ -233,6 +236,9 @@ TEST(CableRobot, PerCallFunctionsDoNotAllocate) {
     robot.lengths_from_drum_angles(beta, q);
     const FkResult r = fk.solve(q, icasbot_home_pose());
     EXPECT_TRUE(r.converged);
+    const auto t = platform.solve_tension(x, v, v, s_fixed);
+    const Vector6d a = platform.forward_dynamics(x, v, t.tension, s_fixed);
+    EXPECT_TRUE(a.allFinite());
     count = counter.count();
   }
   EXPECT_EQ(count, 0);
