@@ -125,7 +125,7 @@ class DrumMotor {
   // Advances a single motor by dt under a load torque held constant over dt; load_inertia (kg m^2)
   // adds what the load contributes at the drum (m r^2 for a hanging mass m).
   void step(double duty, double load_torque, double dt, double load_inertia = 0.0) {
-    if (!(dt > 0.0) || !std::isfinite(duty) || !std::isfinite(load_torque)) return;
+    if (!(dt > 0.0) || !std::isfinite(load_torque)) return;
     const int n = std::max(1, static_cast<int>(std::ceil(dt / p_.max_substep - 1e-9)));
     const double h = dt / n;
     const double j = p_.inertia + std::max(load_inertia, 0.0);
@@ -168,7 +168,10 @@ class DrumMotor {
   static constexpr double kMaxModelRpm = 200.0;  // beyond the 150 rpm no-load speed of Table 1
 
  private:
-  double percent(double duty) const { return 100.0 * std::clamp(duty, -1.0, 1.0) / p_.plant_mismatch; }
+  // A non-finite duty is treated as 0 (the driver's safe state) rather than poisoning the state.
+  double percent(double duty) const {
+    return std::isfinite(duty) ? 100.0 * std::clamp(duty, -1.0, 1.0) / p_.plant_mismatch : 0.0;
+  }
 
   // Minimum of dP/dn on [0, n_max] (a quadratic in n).
   static double min_slope(const pwm_map::PwmPolynomial& c, double n_max) {

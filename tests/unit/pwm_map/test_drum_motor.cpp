@@ -178,4 +178,10 @@ TEST(DrumMotor, RejectsBadParameters) {
   p.steady_state.up.f = -1.0;  // PWM falling with speed: not invertible
   EXPECT_THROW(motor::DrumMotor{p}, std::invalid_argument);
   EXPECT_THROW(motor::icasbot_drum_motor_params(6), std::invalid_argument);
+  // A NaN duty acts as zero duty: the drum keeps its state and stays finite.
+  motor::DrumMotor m(motor::icasbot_drum_motor_params(0));
+  m.step(0.5, 0.03, 0.2);
+  m.step(std::nan(""), 0.03, 0.5);
+  EXPECT_TRUE(std::isfinite(m.state().angle));
+  EXPECT_TRUE(m.state().stuck);  // zero duty: decelerated and held
 }
