@@ -93,6 +93,7 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* pub, const QosSpec& q) {
   w.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   w.history().depth = q.depth;
   w.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  w.data_sharing().off();
   return w;
 }
 
@@ -102,6 +103,7 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber* sub, const QosSpec& q) {
   r.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   r.history().depth = q.depth;
   r.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  r.data_sharing().off();
   return r;
 }
 
