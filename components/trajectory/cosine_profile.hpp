@@ -18,8 +18,9 @@ struct CosineProfileConfig {
 // The two-link paper's reference θ(t) = offset + a − a·cos(π (t − t0) / T) for t0 ≤ t ≤ t0 + T,
 // held at offset before t0 and at offset + 2a after t0 + T (velocity and acceleration 0 there).
 // The acceleration therefore steps by ±a·π²/T² at both ends; that is the paper's trajectory as
-// printed, so it is kept rather than smoothed (use QuinticProfile for a smooth start).
-// Input: time t [s]. Output: ProfileSample [rad, rad/s, rad/s²].
+// printed, so it is kept rather than smoothed (use QuinticProfile for a smooth start). The jerk
+// −a·(π/T)³·sin(π (t − t0)/T) is continuous (0 at both ends).
+// Input: time t [s]. Output: ProfileSample [rad, rad/s, rad/s², rad/s³].
 // The constructor throws std::invalid_argument on a non-positive or non-finite duration or a
 // non-finite amplitude/start/offset; sample() never allocates or throws. A NaN time returns the
 // held start sample, so a bad clock never produces a NaN reference.
@@ -40,15 +41,15 @@ class CosineProfile {
     const double a = config_.amplitude;
     const double tau = t - config_.start_time;
     if (!(tau >= 0.0)) {  // also catches NaN
-      return {config_.offset, 0.0, 0.0};
+      return {config_.offset, 0.0, 0.0, 0.0};
     }
     if (tau > config_.duration) {
-      return {config_.offset + 2.0 * a, 0.0, 0.0};
+      return {config_.offset + 2.0 * a, 0.0, 0.0, 0.0};
     }
     const double w = kPi / config_.duration;
     const double c = std::cos(w * tau);
     const double s = std::sin(w * tau);
-    return {config_.offset + a - a * c, a * w * s, a * w * w * c};
+    return {config_.offset + a - a * c, a * w * s, a * w * w * c, -a * w * w * w * s};
   }
 
   double final_position() const noexcept { return config_.offset + 2.0 * config_.amplitude; }

@@ -18,8 +18,8 @@ struct QuinticProfileConfig {
 // Point-to-point move from q0 to q1 in T seconds starting at t0, with zero velocity and zero
 // acceleration at both ends: q = q0 + (q1 − q0)·(10 s³ − 15 s⁴ + 6 s⁵), s = (t − t0)/T. Held at q0
 // before t0 and at q1 after t0 + T, so position, velocity and acceleration are all continuous
-// (only the jerk steps), unlike CosineProfile.
-// Input: time t [s]. Output: ProfileSample [rad, rad/s, rad/s²].
+// (only the jerk steps, from 60 Δ/T³ at both ends to 0 outside), unlike CosineProfile.
+// Input: time t [s]. Output: ProfileSample [rad, rad/s, rad/s², rad/s³].
 // The constructor throws std::invalid_argument on a non-positive or non-finite duration or a
 // non-finite position/start; sample() never allocates or throws; a NaN time returns the start.
 class QuinticProfile {
@@ -39,10 +39,10 @@ class QuinticProfile {
   ProfileSample sample(double t) const noexcept {
     const double tau = t - config_.start_time;
     if (!(tau > 0.0)) {  // also catches NaN
-      return {config_.start_position, 0.0, 0.0};
+      return {config_.start_position, 0.0, 0.0, 0.0};
     }
     if (tau >= config_.duration) {
-      return {config_.end_position, 0.0, 0.0};
+      return {config_.end_position, 0.0, 0.0, 0.0};
     }
     const double T = config_.duration;
     const double d = config_.end_position - config_.start_position;
@@ -53,7 +53,9 @@ class QuinticProfile {
     const double shape = s3 * (10.0 + s * (-15.0 + 6.0 * s));
     const double dshape = 30.0 * s2 * (1.0 - s) * (1.0 - s);
     const double ddshape = 60.0 * s * (1.0 + s * (-3.0 + 2.0 * s));
-    return {config_.start_position + d * shape, d * dshape / T, d * ddshape / (T * T)};
+    const double dddshape = 60.0 * (1.0 + s * (-6.0 + 6.0 * s));
+    return {config_.start_position + d * shape, d * dshape / T, d * ddshape / (T * T),
+            d * dddshape / (T * T * T)};
   }
 
   double end_time() const noexcept { return config_.start_time + config_.duration; }

@@ -62,6 +62,23 @@ TEST(CosineProfile, DerivativesAgreeWithCentralDifferences) {
   }
 }
 
+// The jerk feeds the hybrid controller's feedforward and dτ/dt: check it against a central
+// difference of the acceleration, its closed-form peak −a(π/T)³ at the midpoint, and that it is
+// 0 where the profile is held.
+TEST(CosineProfile, JerkAgreesWithCentralDifferenceAndClosedForm) {
+  const CosineProfile p(CosineProfileConfig{0.3, 0.7, 0.2, -0.1});
+  const double h = 1e-5;
+  for (double t = 0.21; t < 0.89; t += 0.037) {
+    const double j_fd = (p.sample(t + h).acceleration - p.sample(t - h).acceleration) / (2 * h);
+    EXPECT_NEAR(p.sample(t).jerk, j_fd, 1e-5 * (1.0 + std::abs(j_fd))) << "t=" << t;
+  }
+  const auto paper = paper_profile();
+  EXPECT_NEAR(paper.sample(0.5).jerk, -0.5 * kPi * kPi * kPi, 1e-12);  // -15.50 rad/s³
+  EXPECT_NEAR(paper.sample(0.0).jerk, 0.0, 1e-15);
+  EXPECT_EQ(paper.sample(-0.1).jerk, 0.0);
+  EXPECT_EQ(paper.sample(1.5).jerk, 0.0);
+}
+
 TEST(CosineProfile, StartTimeAndOffsetShiftTheCurve) {
   const auto base = paper_profile();
   const CosineProfile shifted(CosineProfileConfig{0.5, 1.0, 2.5, 0.25});

@@ -57,6 +57,22 @@ TEST(QuinticProfile, DerivativesAgreeWithCentralDifferences) {
   }
 }
 
+// Jerk: central difference of the acceleration, and the closed-form end values 60 Δ/T³
+// (start and end) and −30 Δ/T³ (midpoint) of d³/ds³ (10 s³ − 15 s⁴ + 6 s⁵) = 60 − 360 s + 360 s².
+TEST(QuinticProfile, JerkAgreesWithCentralDifferenceAndClosedForm) {
+  const QuinticProfile p(QuinticProfileConfig{1.0, -0.5, 0.6, 0.1});
+  const double h = 1e-5;
+  for (double t = 0.11; t < 0.69; t += 0.031) {
+    const double j_fd = (p.sample(t + h).acceleration - p.sample(t - h).acceleration) / (2 * h);
+    EXPECT_NEAR(p.sample(t).jerk, j_fd, 1e-5 * (1.0 + std::abs(j_fd))) << "t=" << t;
+  }
+  const double d = -1.5, T = 0.6;
+  EXPECT_NEAR(p.sample(0.1 + 1e-12).jerk, 60.0 * d / (T * T * T), 1e-6);
+  EXPECT_NEAR(p.sample(0.1 + T / 2).jerk, -30.0 * d / (T * T * T), 1e-9);
+  EXPECT_EQ(p.sample(0.0).jerk, 0.0);
+  EXPECT_EQ(p.sample(1.0).jerk, 0.0);
+}
+
 TEST(QuinticProfile, HeldOutsideTheMoveAndSafeOnNan) {
   const QuinticProfile p(QuinticProfileConfig{0.0, 1.0, 1.0, 1.0});
   EXPECT_EQ(p.sample(0.0).position, 0.0);
