@@ -1,5 +1,7 @@
 #include "plants/two_link_plant.hpp"
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -44,6 +46,21 @@ TwoLinkPlant::State TwoLinkPlant::derivative(const State& s, const Vector2& v, O
   }
   if (out) *out = o;
   return ds;
+}
+
+TwoLinkPlant::Vector2 TwoLinkPlant::load_torque_rate(const State& s, const Vector2& v, Vector2* jerk) const {
+  Outputs o;
+  const State ds = derivative(s, v, &o);
+  // inverse_dynamics_derivative is affine in the jerk with slope M(q): evaluating it at zero
+  // jerk leaves the part that the state already fixes.
+  const Vector2 h = arm_.inverse_dynamics_derivative(s.q, s.qd, o.qdd, Vector2::Zero());
+  const Eigen::Matrix2d m = arm_.mass_matrix(s.q);
+  Eigen::Matrix2d total = m;
+  total.diagonal() += rotor_inertia_;
+  const Vector2 rhs = torque_constant_.cwiseProduct(ds.i) - rotor_damping_.cwiseProduct(o.qdd) - h;
+  const Vector2 qddd = total.inverse() * rhs;  // 2x2, positive definite: closed-form inverse
+  if (jerk) *jerk = qddd;
+  return m * qddd + h;
 }
 
 void TwoLinkPlant::step(State& s, const Vector2& v, double h) const {

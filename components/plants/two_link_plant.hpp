@@ -54,6 +54,12 @@ class TwoLinkPlant {
   Outputs outputs(const State& s) const;
   // Time derivative of the state under voltage v; optionally also returns the outputs.
   State derivative(const State& s, const Vector2& v, Outputs* out = nullptr) const;
+  // dτ/dt of the load torque (N·m/s) under voltage v, and optionally the joint jerk q⃛
+  // (rad/s³). Unlike outputs() this depends on v (the current's rate drives the torque's), so a
+  // sampled plant evaluates it with the voltage it has been holding: the left derivative at a
+  // ZOH switching instant. From (M + diag(Jm/r²)) q⃛ = (Km/r) di/dt - (Bm/r²) q̈ - h and
+  // τ̇ = M q⃛ + h, with h = d/dt(M q̈ + C q̇ + G) at q⃛ = 0.
+  Vector2 load_torque_rate(const State& s, const Vector2& v, Vector2* jerk = nullptr) const;
 
   // One RK4 step of length h with v held constant.
   void step(State& s, const Vector2& v, double h) const;

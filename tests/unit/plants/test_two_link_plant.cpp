@@ -164,6 +164,45 @@ TEST(TwoLinkPlant, EachJointObeysTheThirdOrderMotorEquation) {
   EXPECT_LT(worst, 1e-5);
 }
 
+// load_torque_rate() against central differences of the plant's own τ and q̈ along an
+// open-loop motion under a constant voltage, and the jerk against the third-order motor
+// equation (row 3 of A x + b u + d with that τ̇), an independent route to the same number.
+TEST(TwoLinkPlant, LoadTorqueRateMatchesDifferencesAndMotorEquation) {
+  const TwoLinkPlant plant{TwoLinkPlantConfig{}};
+  const double h = 1e-5;
+  const Vector2 v(6.0, -2.5);
+  State s = plant.rest_state(Vector2(0.1, 0.4));
+  std::vector<State> st;
+  for (int n = 0; n <= 4000; ++n) {
+    st.push_back(s);
+    plant.step(s, v, h);
+  }
+  double worst_tau = 0.0, worst_jerk = 0.0, worst_motor = 0.0;
+  for (int n = 100; n < 4000; n += 389) {
+    Vector2 jerk;
+    const Vector2 tau_dot = plant.load_torque_rate(st[n], v, &jerk);
+    const Outputs prev = plant.outputs(st[n - 1]);
+    const Outputs next = plant.outputs(st[n + 1]);
+    const Outputs now = plant.outputs(st[n]);
+    const Vector2 tau_dot_fd = (next.tau - prev.tau) / (2.0 * h);
+    const Vector2 jerk_fd = (next.qdd - prev.qdd) / (2.0 * h);
+    worst_tau = std::max(worst_tau, (tau_dot - tau_dot_fd).cwiseAbs().maxCoeff() / (1.0 + tau_dot_fd.norm()));
+    worst_jerk = std::max(worst_jerk, (jerk - jerk_fd).cwiseAbs().maxCoeff() / (1.0 + jerk_fd.norm()));
+    for (int j = 0; j < 2; ++j) {
+      const double model = plant.motor(j).derivative(plant.motor_state(st[n], now, j), v(j), now.tau(j), tau_dot(j))(2);
+      worst_motor = std::max(worst_motor, std::abs(model - jerk(j)) / (1.0 + std::abs(jerk(j))));
+    }
+  }
+  // Central differences at h = 10 µs leave O(h²) truncation error (~1e-6 relative on the jerk,
+  // whose own rate is set by the 100 1/s electrical pole); the motor identity is exact.
+  EXPECT_LT(worst_tau, 1e-5);
+  EXPECT_LT(worst_jerk, 1e-5);
+  EXPECT_LT(worst_motor, 1e-12);
+  // At rest under the holding voltage nothing moves, so τ̇ = 0.
+  const State rest = plant.rest_state(Vector2(0.2, 0.5));
+  EXPECT_LT(plant.load_torque_rate(rest, 0.1 * rest.i).norm(), 1e-9);
+}
+
 TEST(TwoLinkPlant, Rk4ConvergesAtFourthOrder) {
   const TwoLinkPlant plant{TwoLinkPlantConfig{}};
   auto run = [&](double h) {
