@@ -2,6 +2,10 @@
 //   trajectory.cosine   θ = offset + a − a·cos(π (t − t0)/T), held after t0 + T (the two-link paper)
 //   trajectory.quintic  point-to-point with zero velocity and acceleration at both ends
 // Output `reference`: JointState[channels] (position, velocity, acceleration; effort 0).
+// Output `reference_rate`: JointState[channels], its time derivative field by field (position =
+// velocity, velocity = acceleration, acceleration = jerk; effort 0), i.e. ẋ_d for x_d =
+// (θ, θ̇, θ̈). Controllers of third-order actuators and dτ/dt need the jerk; JointState has no
+// field for it, and shifting the fields keeps each one's meaning (unit: position unit / s).
 
 #include <optional>
 #include <vector>
@@ -19,12 +23,16 @@ template <class Profile> class ProfileBlock : public Block {
 
   Status step(const StepContext& ctx) override {
     JointState& r = out_.value();
+    JointState& d = rate_out_.value();
     for (std::size_t i = 0; i < profiles_.size(); ++i) {
       trajectory::ProfileSample s = profiles_[i].sample(ctx.t);
       const auto k = static_cast<Eigen::Index>(i);
       r.position[k] = s.position;
       r.velocity[k] = s.velocity;
       r.acceleration[k] = s.acceleration;
+      d.position[k] = s.velocity;
+      d.velocity[k] = s.acceleration;
+      d.acceleration[k] = s.jerk;
     }
     return Status::ok();
   }
@@ -32,10 +40,13 @@ template <class Profile> class ProfileBlock : public Block {
  protected:
   void declare_output(ConfigureContext& ctx) {
     ctx.output("reference", out_, static_cast<int>(profiles_.size()), unit_, "desired joint position, velocity, acceleration");
+    ctx.output("reference_rate", rate_out_, static_cast<int>(profiles_.size()), unit_ + "/s",
+               "time derivative of reference: velocity, acceleration, jerk in position, velocity, acceleration");
   }
   std::string unit_ = "rad";
   std::vector<Profile> profiles_;
   Output<JointState> out_;
+  Output<JointState> rate_out_;
 };
 
 class CosineBlock : public ProfileBlock<trajectory::CosineProfile> {
