@@ -1,0 +1,90 @@
+// dynamics.two_link_inverse: the load torque the two-link arm puts on its motors, τ = M q̈ + C q̇ + G
+// (Eq. 18/22 of the two-link paper), and its rate dτ/dt, which the hybrid controller's L·dτ/dt
+// term needs (Eq. 21).
+//   inputs:  reference      (JointState[2], rad: q_d, q̇_d, q̈_d)     mode desired
+//            reference_rate (JointState[2], rad/s: its derivative; acceleration = jerk q⃛_d)
+//            measured       (JointState[2], rad: q, q̇, q̈)            mode measured
+//   output:  load_torque    (JointState[2], N*m: effort = τ, velocity = dτ/dt in N·m/s,
+//                            position and acceleration 0)
+// mode desired evaluates the arm on the desired trajectory (the paper's off-line computed
+// torque, Eq. 22); mode measured on the measured q, q̇, q̈ (the paper's "modified" law). No sensor
+// gives the jerk, so dτ/dt always takes q⃛ from the reference; in measured mode that is the
+// desired jerk, exact only while the arm tracks.
+// Before its inputs have data it publishes zeros; a non-finite result faults the run.
+
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "dynamics/two_link_arm.hpp"
+#include "servoflow/plugin.hpp"
+
+namespace servoflow {
+namespace {
+
+class InverseDynamicsBlock : public Block {
+ public:
+  void declare_params(ParamSchema& s) override {
+    s.add("arm.l1", &model_.l1, "length of link 1", "m");
+    s.add("arm.l2", &model_.l2, "length of link 2", "m");
+    s.add("arm.m1", &model_.m1, "mass of link 1", "kg");
+    s.add("arm.m2", &model_.m2, "mass of link 2", "kg");
+    s.add("arm.g", &model_.g, "gravitational acceleration (magnitude)", "m/s^2");
+    s.add("arm.mass_model", &mass_model_, "point: mass at the link's far end (the paper); rod: uniform rod")
+        .one_of({"point", "rod"});
+    s.add("arm.gravity", &model_.gravity, "include G(q)");
+    s.add("mode", &mode_, "evaluate on the desired trajectory or on the measured state").one_of({"desired", "measured"});
+  }
+
+  void configure(ConfigureContext& ctx) override {
+    model_.mass_model = mass_model_ == "rod" ? dynamics::MassModel::kRod : dynamics::MassModel::kPoint;
+    try {
+      arm_.emplace(model_);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+    measured_mode_ = mode_ == "measured";
+    ctx.input("reference", reference_, kJoints, "rad", "desired q, q̇, q̈ (mode desired)", !measured_mode_);
+    ctx.input("reference_rate", reference_rate_, kJoints, "rad/s", "derivative of the reference; its acceleration is the jerk");
+    ctx.input("measured", measured_, kJoints, "rad", "measured q, q̇, q̈ (mode measured)", measured_mode_);
+    ctx.output("load_torque", load_torque_, kJoints, "N*m", "effort = τ (N·m), velocity = dτ/dt (N·m/s)");
+  }
+
+  Status step(const StepContext&) override {
+    JointState& out = load_torque_.value();
+    const Input<JointState>& source = measured_mode_ ? measured_ : reference_;
+    if (!source.has_data() || !reference_rate_.has_data()) {
+      out.effort.setZero();
+      out.velocity.setZero();
+      return Status::ok();
+    }
+    const JointState& x = source.get();
+    const Eigen::Vector2d q = x.position.head<2>();
+    const Eigen::Vector2d qd = x.velocity.head<2>();
+    const Eigen::Vector2d qdd = x.acceleration.head<2>();
+    const Eigen::Vector2d qddd = reference_rate_.get().acceleration.head<2>();
+    out.effort.head<2>() = arm_->inverse_dynamics(q, qd, qdd);
+    out.velocity.head<2>() = arm_->inverse_dynamics_derivative(q, qd, qdd, qddd);
+    return out.effort.allFinite() && out.velocity.allFinite() ? Status::ok()
+                                                             : Status::fault("non-finite load torque");
+  }
+
+ private:
+  static constexpr int kJoints = 2;
+  dynamics::TwoLinkArmModel model_;
+  std::string mass_model_ = "point";
+  std::string mode_ = "desired";
+  bool measured_mode_ = false;
+  std::optional<dynamics::TwoLinkArm> arm_;
+  Input<JointState> reference_;
+  Input<JointState> reference_rate_;
+  Input<JointState> measured_;
+  Output<JointState> load_torque_;
+};
+
+}  // namespace
+}  // namespace servoflow
+
+SERVOFLOW_PLUGIN("dynamics",
+                 SERVOFLOW_BLOCK("dynamics.two_link_inverse", servoflow::InverseDynamicsBlock,
+                                 "two-link arm load torque tau = M qdd + C qd + G and dtau/dt, on the desired or measured motion"))
