@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/pid.hpp"
+#include "hybrid_block.hpp"
 #include "servoflow/plugin.hpp"
 
 namespace servoflow {
@@ -114,4 +115,6 @@ class PidBlock : public Block {
 }  // namespace servoflow
 
 SERVOFLOW_PLUGIN("control", SERVOFLOW_BLOCK("control.pid", servoflow::PidBlock,
-                                            "PID per channel: limits, anti-windup, D on measurement/error/rates, feedforward"))
+                                            "PID per channel: limits, anti-windup, D on measurement/error/rates, feedforward"),
+                 SERVOFLOW_BLOCK("control.hybrid", servoflow::HybridBlock,
+                                 "hybrid computed-torque state-space control of third-order motors, with the paper's ablations"))
