@@ -12,6 +12,7 @@
 #include "estimation/encoder.hpp"
 #include "motor/dc_motor.hpp"
 #include "servoflow/plugin.hpp"
+#include "two_link_plant_block.hpp"
 
 namespace servoflow {
 namespace {
@@ -88,4 +89,6 @@ class DcMotorPlant : public Block {
 }  // namespace servoflow
 
 SERVOFLOW_PLUGIN("plant", SERVOFLOW_BLOCK("plant.dc_motor", servoflow::DcMotorPlant,
-                                          "geared PM DC motor with armature inductance, RK4; publishes state and encoder counts"))
+                                          "geared PM DC motor with armature inductance, RK4; publishes state and encoder counts"),
+                 SERVOFLOW_BLOCK("plant.two_link", servoflow::TwoLinkPlantBlock,
+                                 "two-link arm with two third-order DC motors, RK4; publishes state, encoder counts, load torque"))
