@@ -43,8 +43,10 @@ if(NOT git_rev)
   set(git_rev unknown)
 endif()
 
+# The revision goes into one generated file, so a new revision recompiles one line, not the runtime.
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
 file(GLOB runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(servoflow_runtime SHARED ${runtime_sources})
+add_library(servoflow_runtime SHARED ${runtime_sources} ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 set_target_properties(servoflow_runtime PROPERTIES OUTPUT_NAME servoflow)
 target_include_directories(servoflow_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -53,7 +55,5 @@ target_link_libraries(servoflow_runtime
   PRIVATE servoflow_msgs yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(servoflow_runtime PRIVATE
   SERVOFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
-  SERVOFLOW_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/servoflow/plugins"
-  SERVOFLOW_GIT_REVISION="${git_rev}"
-  SERVOFLOW_VERSION="${PROJECT_VERSION}")
+  SERVOFLOW_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/servoflow/plugins")
 add_library(servoflow::runtime ALIAS servoflow_runtime)

@@ -26,6 +26,9 @@
 
 namespace servoflow {
 
+extern const char* const kGitRevision;  // build_info.cpp, generated
+extern const char* const kVersion;
+
 namespace {
 
 std::atomic<int> g_signal{0};
@@ -544,8 +547,8 @@ void write_run_yaml(const BuiltGraph& g, const RunOptions& opt) {
   out << YAML::BeginMap;
   out << YAML::Key << "graph_file" << YAML::Value << opt.graph_file;
   out << YAML::Key << "command_line" << YAML::Value << opt.command_line;
-  out << YAML::Key << "git_revision" << YAML::Value << SERVOFLOW_GIT_REVISION;
-  out << YAML::Key << "servoflow_version" << YAML::Value << SERVOFLOW_VERSION;
+  out << YAML::Key << "git_revision" << YAML::Value << kGitRevision;
+  out << YAML::Key << "servoflow_version" << YAML::Value << kVersion;
   out << YAML::Key << "variants" << YAML::Value << YAML::Flow << opt.variants;
   out << YAML::Key << "sets" << YAML::Value << YAML::Flow << opt.sets;
   out << YAML::Key << "process" << YAML::Value << (opt.process.empty() ? std::string("all") : opt.process);
