@@ -10,26 +10,58 @@ namespace {
 
 constexpr std::size_t kFlushBytes = 1 << 16;
 
-void put(std::string& out, double v) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out += ',';
-  out.append(buf, r.ptr);
+template <class V> void push_all(std::vector<double>& out, const V& v) {
+  for (int i = 0; i < v.size(); ++i) out.push_back(static_cast<double>(v[i]));
 }
-void put(std::string& out, std::int32_t v) {
-  char buf[16];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out += ',';
-  out.append(buf, r.ptr);
-}
-template <class V> void put_all(std::string& out, const V& v) {
-  for (int i = 0; i < v.size(); ++i) put(out, v[i]);
-}
-void header(std::string& out, const char* field, int n) {
-  for (int i = 0; i < n; ++i) out += std::string(",") + field + "." + std::to_string(i);
+void names(std::vector<std::string>& out, const char* field, int n) {
+  for (int i = 0; i < n; ++i) out.push_back(std::string(field) + "." + std::to_string(i));
 }
 
 }  // namespace
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+void field_names(MessageType type, int size, int aux, std::vector<std::string>& out) {
+  switch (type) {
+    case MessageType::joint_state:
+      for (const char* f : {"position", "velocity", "acceleration", "effort"}) names(out, f, size);
+      break;
+    case MessageType::task_state:
+      for (const char* f : {"pose", "twist", "acceleration"}) names(out, f, size);
+      break;
+    case MessageType::actuator_command: names(out, "value", size); break;
+    case MessageType::sensor_frame:
+      names(out, "encoder_counts", size);
+      names(out, "load_cells", aux);
+      break;
+  }
+}
+
+void field_values(MessageType type, const SlotBase& slot, std::vector<double>& out) {
+  out.clear();
+  switch (type) {
+    case MessageType::joint_state: {
+      const auto& m = static_cast<const Slot<JointState>&>(slot).value;
+      push_all(out, m.position); push_all(out, m.velocity); push_all(out, m.acceleration); push_all(out, m.effort);
+      break;
+    }
+    case MessageType::task_state: {
+      const auto& m = static_cast<const Slot<TaskState>&>(slot).value;
+      push_all(out, m.pose); push_all(out, m.twist); push_all(out, m.acceleration);
+      break;
+    }
+    case MessageType::actuator_command: push_all(out, static_cast<const Slot<ActuatorCommand>&>(slot).value.value); break;
+    case MessageType::sensor_frame: {
+      const auto& m = static_cast<const Slot<SensorFrame>&>(slot).value;
+      push_all(out, m.encoder_counts); push_all(out, m.load_cells);
+      break;
+    }
+  }
+}
 
 Recorder::Recorder(std::string dir) : dir_(std::move(dir)) { std::filesystem::create_directories(dir_); }
 
@@ -48,19 +80,9 @@ int Recorder::add_topic(const std::string& topic, MessageType type, int size, in
   s.file = std::fopen(path.c_str(), "w");
   if (!s.file) throw std::runtime_error("cannot write " + path);
   std::string h = "t,seq";
-  switch (type) {
-    case MessageType::joint_state:
-      for (const char* f : {"position", "velocity", "acceleration", "effort"}) header(h, f, size);
-      break;
-    case MessageType::task_state:
-      for (const char* f : {"pose", "twist", "acceleration"}) header(h, f, size);
-      break;
-    case MessageType::actuator_command: header(h, "value", size); break;
-    case MessageType::sensor_frame:
-      header(h, "encoder_counts", size);
-      header(h, "load_cells", aux);
-      break;
-  }
+  std::vector<std::string> fields;
+  field_names(type, size, aux, fields);
+  for (const auto& f : fields) h += "," + f;
   s.buffer = h + "\n";
   streams_.push_back(std::move(s));
   return static_cast<int>(streams_.size() - 1);
@@ -78,25 +100,10 @@ void Recorder::append(int stream, const SlotBase& slot) {
   auto r = std::to_chars(buf, buf + sizeof buf, slot.seq);
   out += ',';
   out.append(buf, r.ptr);
-  switch (s.type) {
-    case MessageType::joint_state: {
-      const auto& m = static_cast<const Slot<JointState>&>(slot).value;
-      put_all(out, m.position); put_all(out, m.velocity); put_all(out, m.acceleration); put_all(out, m.effort);
-      break;
-    }
-    case MessageType::task_state: {
-      const auto& m = static_cast<const Slot<TaskState>&>(slot).value;
-      put_all(out, m.pose); put_all(out, m.twist); put_all(out, m.acceleration);
-      break;
-    }
-    case MessageType::actuator_command:
-      put_all(out, static_cast<const Slot<ActuatorCommand>&>(slot).value.value);
-      break;
-    case MessageType::sensor_frame: {
-      const auto& m = static_cast<const Slot<SensorFrame>&>(slot).value;
-      put_all(out, m.encoder_counts); put_all(out, m.load_cells);
-      break;
-    }
+  field_values(s.type, slot, s.values);
+  for (double v : s.values) {
+    out += ',';
+    append_number(out, v);
   }
   out += '\n';
   if (out.size() > kFlushBytes) {

@@ -15,6 +15,13 @@
 
 namespace servoflow {
 
+// Flattened field names of a message ("position.0", ...) and its values in the same order; shared
+// by the recorder, echo and record so every tool spells fields the same way.
+void field_names(MessageType type, int size, int aux_size, std::vector<std::string>& out);
+void field_values(MessageType type, const SlotBase& slot, std::vector<double>& out);  // reuses out's capacity
+// Shortest text that reads back as exactly the same double.
+void append_number(std::string& out, double v);
+
 class Recorder {
  public:
   explicit Recorder(std::string dir);
@@ -36,6 +43,7 @@ class Recorder {
     std::FILE* file = nullptr;
     MessageType type;
     std::string buffer;
+    std::vector<double> values;  // reused row buffer
   };
   std::string dir_;
   std::vector<Stream> streams_;

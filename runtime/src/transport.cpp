@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -16,6 +17,9 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <cstdio>
+#include <sstream>
+#include <unistd.h>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -32,6 +36,12 @@ namespace servoflow {
 // --- conversions between SDK messages and the generated wire types ---------------------------
 
 namespace {
+
+std::int64_t realtime_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
 
 template <class Vec, class Seq> void to_seq(const Vec& v, Seq& out) {
   out.assign(v.data(), v.data() + v.size());
@@ -87,11 +97,15 @@ template <> struct WireOf<SensorFrame> { using type = msg::SensorFrame; using pu
 void set_unit(msg::ActuatorCommand& d, const std::string& unit) { d.unit(unit.substr(0, 7)); }
 template <class W> void set_unit(W&, const std::string&) {}
 
+constexpr int kWriterHistory = 256;
+
 fdds::DataWriterQos writer_qos(fdds::Publisher* pub, const QosSpec& q) {
   fdds::DataWriterQos w = pub->get_default_datawriter_qos();
   w.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   w.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
-  w.history().depth = q.depth;
+  // The writer keeps more than the graph's depth so a reliable observer (servoflow record) can
+  // have a sample repaired after a loss; readers in the graph still see only their own depth.
+  w.history().depth = std::max(q.depth, kWriterHistory);
   w.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   w.data_sharing().off();
   return w;
@@ -134,6 +148,7 @@ template <class T> class TypedWriter : public TopicWriter, public fdds::DataWrit
     const auto& s = static_cast<const Slot<T>&>(slot);
     wire_.header().seq(s.seq);
     wire_.header().stamp_ns(s.stamp_ns);
+    wire_.header().publish_ns(realtime_ns());
     to_wire(s.value, wire_);
     writer_->write(&wire_);
   }
@@ -169,10 +184,14 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
     fdds::SampleInfo info;
     while (r->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      Slot<T> s;
-      s.seq = wire.header().seq();
-      s.stamp_ns = wire.header().stamp_ns();
-      from_wire(wire, s.value);
+      Entry s;
+      s.slot.seq = wire.header().seq();
+      s.slot.stamp_ns = wire.header().stamp_ns();
+      s.meta.publish_ns = wire.header().publish_ns();
+      s.meta.receive_ns = realtime_ns();
+      std::string src = wire.header().source().to_string();
+      std::snprintf(s.meta.source, sizeof s.meta.source, "%s", src.c_str());
+      from_wire(wire, s.slot.value);
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back(std::move(s));
       if (keep_last_ && queue_.size() > std::max<std::size_t>(depth_, 1)) queue_.pop_front();
@@ -180,17 +199,19 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
     }
   }
 
-  bool take_next(SlotBase& slot) override {
+  bool take_next(SlotBase& slot, SampleMeta* meta) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (queue_.empty()) return false;
-    assign(slot, queue_.front());
+    assign(slot, queue_.front().slot);
+    if (meta) *meta = queue_.front().meta;
     queue_.pop_front();
     return true;
   }
-  bool take_latest(SlotBase& slot) override {
+  bool take_latest(SlotBase& slot, SampleMeta* meta) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (queue_.empty()) return false;
-    assign(slot, queue_.back());
+    assign(slot, queue_.back().slot);
+    if (meta) *meta = queue_.back().meta;
     queue_.clear();
     return true;
   }
@@ -216,9 +237,13 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
   fdds::DataReader* reader_ = nullptr;
   bool keep_last_;
   std::size_t depth_ = 1;
+  struct Entry {
+    Slot<T> slot;
+    SampleMeta meta;
+  };
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<Slot<T>> queue_;
+  std::deque<Entry> queue_;
 };
 
 class DdsSync : public SyncChannel, public fdds::DataReaderListener {
@@ -275,9 +300,86 @@ class DdsSync : public SyncChannel, public fdds::DataReaderListener {
 
 }  // namespace
 
+// Records remote endpoints and the participants they belong to.
+class DiscoveryListener : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    std::string prefix = prefix_of(info.info.m_guid);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+      participants_.erase(prefix);
+      for (auto it = endpoints_.begin(); it != endpoints_.end();)
+        it = it->second.guid.rfind(prefix, 0) == 0 ? endpoints_.erase(it) : std::next(it);
+      return;
+    }
+    Participant p;
+    p.name = info.info.m_participantName.to_string();
+    for (const auto& prop : info.info.m_properties)
+      if (prop.first() == "servoflow.host") p.host = prop.second();
+    participants_[prefix] = p;
+  }
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    bool gone = info.status == S::REMOVED_WRITER;
+    record(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(), true,
+           info.info.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS, gone);
+  }
+  void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
+    bool gone = info.status == S::REMOVED_READER;
+    record(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(), false,
+           info.info.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS, gone);
+  }
+  std::vector<DiscoveredEndpoint> snapshot() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<DiscoveredEndpoint> out;
+    for (const auto& [guid, e] : endpoints_) {
+      DiscoveredEndpoint d = e;
+      auto p = participants_.find(guid.substr(0, guid.find('|')));
+      if (p != participants_.end()) {
+        d.participant = p->second.name;
+        d.host = p->second.host;
+      }
+      out.push_back(d);
+    }
+    return out;
+  }
+
+ private:
+  struct Participant {
+    std::string name, host;
+  };
+  static std::string prefix_of(const eprosima::fastrtps::rtps::GUID_t& g) {
+    std::ostringstream s;
+    s << g.guidPrefix;
+    return s.str();
+  }
+  void record(const eprosima::fastrtps::rtps::GUID_t& g, std::string topic, std::string type, bool writer, bool reliable,
+              bool gone) {
+    std::ostringstream id;
+    id << g.guidPrefix << "|" << g.entityId;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (gone) {
+      endpoints_.erase(id.str());
+      return;
+    }
+    DiscoveredEndpoint& e = endpoints_[id.str()];
+    e.topic = std::move(topic);
+    e.type = std::move(type);
+    e.writer = writer;
+    e.reliable = reliable;
+    e.guid = id.str();
+  }
+  mutable std::mutex mutex_;
+  std::map<std::string, Participant> participants_;
+  std::map<std::string, DiscoveredEndpoint> endpoints_;
+};
+
 // --- participant ------------------------------------------------------------------------------
 
 struct Transport::Impl {
+  std::unique_ptr<DiscoveryListener> discovery;
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;
@@ -297,7 +399,7 @@ struct Transport::Impl {
   }
 };
 
-Transport::Transport(int domain, const std::string& participant_name) : impl_(std::make_unique<Impl>()) {
+Transport::Transport(int domain, const std::string& participant_name, bool discovery) : impl_(std::make_unique<Impl>()) {
   static std::once_flag types_once;
   std::call_once(types_once, [] { registerservoflow_msgsTypes(); });  // type objects for tools
   fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
@@ -305,7 +407,13 @@ Transport::Transport(int domain, const std::string& participant_name) : impl_(st
   // A shorter announcement period bounds how long a late joiner (a monitor, a second process) waits.
   pqos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(0, 200000000);
-  impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pqos);
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  pqos.properties().properties().emplace_back("servoflow.host", host, true);  // propagated to peers
+  if (discovery) impl_->discovery = std::make_unique<DiscoveryListener>();
+  // The listener gets discovery callbacks only: with data masks it would swallow readers' data.
+  impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      domain, pqos, impl_->discovery.get(), fdds::StatusMask::none());
   if (!impl_->participant) throw std::runtime_error("DDS: cannot create a participant on domain " + std::to_string(domain));
   for (fdds::TypeSupport ts : {fdds::TypeSupport(new msg::JointStatePubSubType()),
                               fdds::TypeSupport(new msg::TaskStatePubSubType()),
@@ -320,12 +428,31 @@ Transport::Transport(int domain, const std::string& participant_name) : impl_(st
 
 Transport::~Transport() {
   if (impl_->participant) {
+    impl_->participant->set_listener(nullptr);
     impl_->participant->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
   }
 }
 
 std::string Transport::dds_topic_name(const std::string& topic) { return "sf" + topic; }
+
+std::string Transport::graph_topic_name(const std::string& dds_topic) {
+  return dds_topic.rfind("sf/", 0) == 0 ? dds_topic.substr(2) : "";
+}
+
+bool Transport::message_type_of(const std::string& type_name, MessageType& out) {
+  for (MessageType t : {MessageType::joint_state, MessageType::task_state, MessageType::actuator_command,
+                        MessageType::sensor_frame})
+    if (type_name == dds_type_name(t)) {
+      out = t;
+      return true;
+    }
+  return false;
+}
+
+std::vector<DiscoveredEndpoint> Transport::discovered() const {
+  return impl_->discovery ? impl_->discovery->snapshot() : std::vector<DiscoveredEndpoint>{};
+}
 
 std::string Transport::dds_type_name(MessageType type) {
   return std::string("servoflow::msg::") + message_type_name(type);

@@ -3,6 +3,7 @@
 // and the tools include Fast DDS headers; the executor sees writers and readers of SDK slots.
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,13 +23,20 @@ class TopicWriter {
   virtual int matched_readers() const = 0;
 };
 
+// What arrived with a sample besides its value (for monitoring tools).
+struct SampleMeta {
+  std::int64_t publish_ns = 0;  // writer's CLOCK_REALTIME at write()
+  std::int64_t receive_ns = 0;  // reader's CLOCK_REALTIME when the middleware handed it over
+  char source[32] = {};         // writer's node name
+};
+
 class TopicReader {
  public:
   virtual ~TopicReader() = default;
   // Moves the oldest unread sample into `slot` (value, seq, stamp); false if none is queued.
-  virtual bool take_next(SlotBase& slot) = 0;
+  virtual bool take_next(SlotBase& slot, SampleMeta* meta = nullptr) = 0;
   // Moves the newest sample into `slot`, dropping older ones; false if none is queued.
-  virtual bool take_latest(SlotBase& slot) = 0;
+  virtual bool take_latest(SlotBase& slot, SampleMeta* meta = nullptr) = 0;
   // Blocks until a sample is queued or the timeout passes; true if one is queued.
   virtual bool wait(std::chrono::nanoseconds timeout) = 0;
   virtual int matched_writers() const = 0;
@@ -43,9 +51,21 @@ class SyncChannel {
   virtual std::vector<std::pair<std::string, long long>> heard() = 0;
 };
 
+// A writer or reader seen on the domain by discovery.
+struct DiscoveredEndpoint {
+  std::string topic;        // DDS topic name (servoflow topics: "sf/...")
+  std::string type;         // e.g. servoflow::msg::JointState
+  std::string participant;  // e.g. servoflow/motor_pid/rig
+  std::string host;         // from the participant's servoflow.host property ("" if not servoflow)
+  std::string guid;
+  bool writer = false;
+  bool reliable = false;
+};
+
 class Transport {
  public:
-  Transport(int domain, const std::string& participant_name);
+  // With `discovery`, the participant records every remote writer and reader (see discovered()).
+  Transport(int domain, const std::string& participant_name, bool discovery = false);
   ~Transport();
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
@@ -54,6 +74,13 @@ class Transport {
                                            const std::string& source, const std::string& unit);
   std::unique_ptr<TopicReader> make_reader(const std::string& topic, MessageType type, const QosSpec& qos);
   std::unique_ptr<SyncChannel> make_sync(const std::string& graph_name);
+
+  // Endpoints currently alive on the domain (empty unless constructed with discovery).
+  std::vector<DiscoveredEndpoint> discovered() const;
+  // The graph topic of a DDS topic name ("sf/motor/voltage" -> "/motor/voltage"; "" if not servoflow's).
+  static std::string graph_topic_name(const std::string& dds_topic);
+  // MessageType of a discovered type name; false if it is not a servoflow message type.
+  static bool message_type_of(const std::string& type_name, MessageType& out);
 
   // DDS topic name for a graph topic ("/motor/voltage" -> "sf/motor/voltage").
   static std::string dds_topic_name(const std::string& topic);

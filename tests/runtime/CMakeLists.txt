@@ -29,3 +29,14 @@ add_dependencies(test_runtime servoflow servoflow_plugin_test servoflow_plugin_n
 gtest_discover_tests(test_runtime
   PROPERTIES LABELS runtime ENVIRONMENT "SERVOFLOW_PLUGIN_PATH=${test_plugin_dir}"
   DISCOVERY_TIMEOUT 60)
+
+# The monitoring tests watch realtime graphs: one at a time, so the rate checks see an unloaded clock.
+add_executable(test_monitor monitor/test_monitor.cpp)
+target_include_directories(test_monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_monitor PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_monitor PRIVATE SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SERVOFLOW_BINARY="$<TARGET_FILE:servoflow>")
+add_dependencies(test_monitor servoflow servoflow_plugin_test)
+gtest_discover_tests(test_monitor
+  PROPERTIES LABELS monitor RUN_SERIAL TRUE ENVIRONMENT "SERVOFLOW_PLUGIN_PATH=${test_plugin_dir}"
+  DISCOVERY_TIMEOUT 60)

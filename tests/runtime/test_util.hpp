@@ -51,13 +51,16 @@ inline std::string slurp(const std::filesystem::path& file) {
 // A child process running `servoflow ARGS...`, its stderr on a pipe.
 class Child {
  public:
-  explicit Child(const std::vector<std::string>& args) {
+  // stdout goes to `stdout_file` when given (read it after wait()), else it is inherited.
+  explicit Child(const std::vector<std::string>& args, const std::string& stdout_file = "") {
     int fds[2];
     if (pipe(fds) != 0) return;
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
     posix_spawn_file_actions_addclose(&fa, fds[0]);
+    if (!stdout_file.empty())
+      posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     std::vector<std::string> all{SERVOFLOW_BINARY};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "servoflow/monitor.hpp"
 #include "servoflow/runner.hpp"
 
 namespace {
@@ -76,6 +77,40 @@ int main(int argc, char** argv) {
   graph_cmd->add_flag("--dot", dot_flag, "Graphviz output (the default and only format)");
   graph_cmd->add_option("--out,-o", dot_out, "write to this file instead of stdout");
 
+  // Monitoring: any graph on the domain, from another terminal or host.
+  auto add_domain = [](CLI::App* cmd, servoflow::MonitorOptions& o) {
+    cmd->add_option("--domain,-d", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+    cmd->add_option("--discovery", o.discovery_s, "seconds to wait for discovery");
+  };
+  servoflow::MonitorOptions topics;
+  double measure_s = 1.0;
+  auto* topics_cmd = app.add_subcommand("topics", "list the servoflow topics on a domain: type, writers, readers, rate");
+  add_domain(topics_cmd, topics);
+  topics_cmd->add_option("--measure", measure_s, "seconds over which rates are measured");
+
+  servoflow::EchoOptions echo;
+  auto* echo_cmd = app.add_subcommand("echo", "print samples of a topic (type found by discovery)");
+  add_domain(echo_cmd, echo);
+  echo_cmd->add_option("topic", echo.topic, "topic, e.g. /motor/plant_state")->required();
+  echo_cmd->add_option("-n,--count", echo.count, "stop after N samples");
+  echo_cmd->add_option("--field,-f", echo.field, "print only 't value' of one field, e.g. position.1");
+  echo_cmd->add_flag("--json", echo.json, "JSON lines");
+
+  servoflow::HzOptions hz;
+  auto* hz_cmd = app.add_subcommand("hz", "rate, period, jitter and latency of a topic");
+  add_domain(hz_cmd, hz);
+  hz_cmd->add_option("topic", hz.topic, "topic")->required();
+  hz_cmd->add_option("--window,-w", hz.window_s, "seconds per report");
+  hz_cmd->add_flag("--repeat", hz.repeat, "keep reporting every window until Ctrl-C");
+
+  servoflow::RecordOptions rec;
+  auto* record_cmd = app.add_subcommand("record", "record topics of a running graph into CSVs (the layout of run --record)");
+  add_domain(record_cmd, rec);
+  record_cmd->add_option("topics", rec.topics, "topics to record");
+  record_cmd->add_flag("--all,-a", rec.all, "every servoflow topic with a writer");
+  record_cmd->add_option("--out,-o", rec.out_dir, "output folder")->required();
+  record_cmd->add_option("--duration", rec.duration_s, "stop after this many seconds (default: Ctrl-C)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -98,6 +133,19 @@ int main(int argc, char** argv) {
     return r.exit_code;
   }
   if (*check_cmd) return servoflow::check_graph(check);
+  if (*topics_cmd) return servoflow::print_topics(topics, measure_s);
+  if (*echo_cmd) return servoflow::echo_topic(echo);
+  if (*hz_cmd) return servoflow::hz_topic(hz);
+  if (*record_cmd) {
+    if (rec.topics.empty() == !rec.all) {
+      std::fprintf(stderr, "record: give topics or --all (not both)\n");
+      return servoflow::kExitUsage;
+    }
+    std::string cl;
+    for (int i = 0; i < argc; ++i) cl += (i ? " " : "") + std::string(argv[i]);
+    rec.command_line = cl;
+    return servoflow::record_topics(rec);
+  }
   if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   return servoflow::kExitUsage;

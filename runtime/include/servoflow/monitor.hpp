@@ -1,0 +1,43 @@
+#pragma once
+// Monitoring tools: watch any servoflow graph on a DDS domain from another process, without
+// compiling anything per topic (the message type is found by discovery). Used by the CLI's
+// topics, echo, hz and record commands. Each function prints to stdout and returns an exit code.
+
+#include <string>
+#include <vector>
+
+namespace servoflow {
+
+struct MonitorOptions {
+  int domain = 0;
+  double discovery_s = 1.5;  // how long to wait for writers to be discovered
+};
+
+// Every servoflow topic with its type, writers and readers (participant @ host) and measured rate.
+int print_topics(const MonitorOptions& opt, double measure_s);
+
+struct EchoOptions : MonitorOptions {
+  std::string topic;
+  long count = -1;        // stop after this many samples (< 0: until SIGINT)
+  std::string field;      // print only "t value" of this field (e.g. position.1)
+  bool json = false;      // JSON lines instead of YAML-like blocks
+};
+int echo_topic(const EchoOptions& opt);
+
+struct HzOptions : MonitorOptions {
+  std::string topic;
+  double window_s = 5.0;  // report every window; stop after one window unless `repeat`
+  bool repeat = false;
+};
+int hz_topic(const HzOptions& opt);
+
+struct RecordOptions : MonitorOptions {
+  std::vector<std::string> topics;  // empty with all = every servoflow topic with a writer
+  bool all = false;
+  std::string out_dir;
+  double duration_s = -1;           // < 0: until SIGINT
+  std::string command_line;
+};
+int record_topics(const RecordOptions& opt);
+
+}  // namespace servoflow
