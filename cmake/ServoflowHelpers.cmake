@@ -1,5 +1,18 @@
 # Helper functions shared by components/, plugins/ and tests/.
 
+# servoflow_add_subdirectories()
+# Adds every immediate subfolder that has a CMakeLists.txt, in name order: a new component family,
+# plugin family or test folder needs no edit of its parent.
+function(servoflow_add_subdirectories)
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child IN LISTS children)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()
+
 # servoflow_add_component(NAME [SOURCES ...] [DEPS ...])
 # A pure-maths library (Eigen + std only) at components/NAME, included as <NAME/file.hpp>.
 # Header-only when no SOURCES are given.
