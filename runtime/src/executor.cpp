@@ -189,6 +189,9 @@ void Executor::bind() {
       qos.depth = std::max(qos.depth, 1000);
     }
     if (local_writer) {
+      // Half a second of samples kept for repairs to a reliable observer (e.g. servoflow record).
+      std::int64_t period = writer.spec->period_ns;
+      qos.writer_history = static_cast<int>(std::clamp<std::int64_t>(500'000'000 / std::max<std::int64_t>(period, 1), 256, 5000));
       lt->writer = transport_->make_writer(t.name, t.spec.type, qos, writer.spec->name, t.spec.unit);
       if (recorder_ && (record_only.empty() || record_only.count(t.name)))
         lt->record_stream = recorder_->add_topic(t.name, t.spec.type, t.spec.size, t.spec.aux_size);

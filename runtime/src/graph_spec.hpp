@@ -18,6 +18,7 @@ struct QosSpec {
   bool reliable = true;  // control defaults: reliable, keep-last 1
   bool keep_all = false;
   int depth = 1;
+  int writer_history = 0;  // samples a writer keeps for repairs to reliable observers (0 = 256)
 };
 
 struct PortMapping {

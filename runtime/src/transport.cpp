@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include <atomic>
 #include <condition_variable>
@@ -105,8 +106,11 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* pub, const QosSpec& q) {
   w.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   // The writer keeps more than the graph's depth so a reliable observer (servoflow record) can
   // have a sample repaired after a loss; readers in the graph still see only their own depth.
-  w.history().depth = std::max(q.depth, kWriterHistory);
+  w.history().depth = std::max(q.depth, q.writer_history > 0 ? q.writer_history : kWriterHistory);
   w.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // Heartbeats every 50 ms (default 3 s): a reliable reader that lost a packet asks for it while
+  // the writer still has it in its history.
+  w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   w.data_sharing().off();
   return w;
 }
@@ -407,6 +411,16 @@ Transport::Transport(int domain, const std::string& participant_name, bool disco
   // A shorter announcement period bounds how long a late joiner (a monitor, a second process) waits.
   pqos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(0, 200000000);
+  // UDP only, no shared memory: a SIGKILLed process leaves SHM ports and segments behind whose
+  // locks then stall or break discovery for later processes (seen here as one-way discovery
+  // after killed test runs); UDP loopback costs about the same per hop on this machine.
+  pqos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  // The default socket buffer (212 kB) overflows when a starved process catches up on a burst of
+  // 10 kHz samples; the kernel caps these at net.core.rmem_max / wmem_max (4 MB here).
+  udp->receiveBufferSize = 4u << 20;
+  udp->sendBufferSize = 1u << 20;
+  pqos.transport().user_transports.push_back(udp);
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   pqos.properties().properties().emplace_back("servoflow.host", host, true);  // propagated to peers

@@ -74,8 +74,10 @@ TEST(Cli, TwoProcessesInLockstepMatchOneProcess) {
   Child rig({"run", kMotorPid, "--process", "rig", "--domain", domain, "--no-progress", "--record", (d / "rig").string()});
   Child ctl({"run", kMotorPid, "--process", "control", "--domain", domain, "--no-progress", "--record",
              (d / "control").string()});
-  ASSERT_EQ(ctl.wait(), 0) << ctl.err();
-  ASSERT_EQ(rig.wait(), 0) << rig.err();
+  int ctl_rc = ctl.wait();
+  int rig_rc = rig.wait();
+  ASSERT_EQ(ctl_rc, 0) << "control:\n" << ctl.err() << "\nrig:\n" << rig.err();
+  ASSERT_EQ(rig_rc, 0) << "rig:\n" << rig.err();
   int compared = 0;
   for (const char* proc : {"rig", "control"}) {
     for (const auto& e : fs::directory_iterator(d / proc)) {
