@@ -1,0 +1,446 @@
+// Experiment files: parsed strictly, every problem collected (as the graph loader does) so a
+// user fixes a file in one pass.
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "graph_spec.hpp"
+#include "servoflow/experiment.hpp"
+
+namespace fs = std::filesystem;
+
+namespace servoflow {
+
+const char* metric_kind_name(MetricKind kind) {
+  switch (kind) {
+    case MetricKind::max_abs_error: return "max_abs_error";
+    case MetricKind::rms_error: return "rms_error";
+    case MetricKind::mean_abs_error: return "mean_abs_error";
+    case MetricKind::max_abs: return "max_abs";
+    case MetricKind::min: return "min";
+    case MetricKind::max: return "max";
+    case MetricKind::mean: return "mean";
+    case MetricKind::any_abs_at_least: return "any_abs_at_least";
+  }
+  return "?";
+}
+
+bool is_error_metric(MetricKind kind) {
+  return kind == MetricKind::max_abs_error || kind == MetricKind::rms_error || kind == MetricKind::mean_abs_error;
+}
+
+const char* plot_kind_name(PlotKind kind) {
+  switch (kind) {
+    case PlotKind::time: return "time";
+    case PlotKind::error: return "error";
+    case PlotKind::xy: return "xy";
+  }
+  return "?";
+}
+
+std::string ExperimentSpec::diagnostic(ExperimentWhere where, const std::string& key, const std::string& message) const {
+  Diagnostic d{{file, where.line, where.column}, "", key, message};
+  return d.format();
+}
+
+const RunSpec* ExperimentSpec::find_run(const std::string& n) const {
+  for (const auto& r : runs)
+    if (r.name == n) return &r;
+  return nullptr;
+}
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"experiment", "description", "graph", "variants", "sets", "runs", "metrics", "plots"};
+const std::vector<std::string> kRunKeys = {"name", "description", "variants", "sets", "paper"};
+const std::vector<std::string> kMetricKinds = {"max_abs_error", "rms_error", "mean_abs_error", "max_abs",
+                                               "min", "max", "mean", "any_abs_at_least"};
+const std::vector<std::string> kMetricKeys = {"name", "kind", "topic", "field", "fields", "reference", "reference_field",
+                                              "reference_fields", "unit", "description", "threshold", "window"};
+const std::vector<std::string> kPlotKinds = {"time", "error", "xy"};
+const std::vector<std::string> kPlotKeys = {"name", "kind", "title", "topic", "field", "fields", "labels", "reference",
+                                            "reference_field", "reference_fields", "reference_label", "x_field", "y_field", "runs",
+                                            "xlabel", "ylabel", "unit", "window"};
+const std::vector<std::string> kWindowKeys = {"from", "to"};
+
+bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+ExperimentWhere where_of(const std::string& file, const YAML::Node& n) {
+  SourceLocation l = location_of(file, n);
+  return {l.line, l.column};
+}
+
+// A name that is also a file or folder name and a CSV column: no separators, quotes or spaces.
+bool safe_name(const std::string& s) {
+  if (s.empty() || s[0] == '.' || s[0] == '-') return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+  });
+}
+
+class Parser {
+ public:
+  Parser(std::string file, Diagnostics& d) : file_(std::move(file)), diag_(d) {}
+
+  void error(const YAML::Node& at, const std::string& key, const std::string& message) {
+    diag_.error(location_of(file_, at), "", key, message);
+  }
+
+  std::string describe(const YAML::Node& n) {
+    if (!n.IsDefined() || n.IsNull()) return "nothing";
+    if (n.IsScalar()) return "'" + n.Scalar() + "'";
+    if (n.IsSequence()) return "a list";
+    return "a map";
+  }
+
+  bool string(const YAML::Node& n, const std::string& key, std::string& out) {
+    if (!n.IsScalar() || n.Scalar().empty()) {
+      error(n, key, "expected a non-empty string, found " + describe(n));
+      return false;
+    }
+    out = n.Scalar();
+    return true;
+  }
+
+  bool number(const YAML::Node& n, const std::string& key, double& out) {
+    if (n.IsScalar()) {
+      try {
+        out = n.as<double>();
+        if (std::isfinite(out)) return true;
+      } catch (const YAML::Exception&) {
+      }
+    }
+    error(n, key, "expected a number, found " + describe(n));
+    return false;
+  }
+
+  // A list of strings; a single string is a list of one.
+  bool strings(const YAML::Node& n, const std::string& key, std::vector<std::string>& out) {
+    out.clear();
+    if (n.IsScalar() && !n.Scalar().empty()) {
+      out.push_back(n.Scalar());
+      return true;
+    }
+    if (!n.IsSequence()) {
+      error(n, key, "expected a list of strings, found " + describe(n));
+      return false;
+    }
+    bool ok = true;
+    for (const auto& item : n) {
+      std::string s;
+      if (string(item, key, s)) out.push_back(s);
+      else ok = false;
+    }
+    return ok;
+  }
+
+  void check_keys(const YAML::Node& map, const std::string& ctx, const std::vector<std::string>& valid,
+                  const std::string& what) {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      std::string key = it->first.Scalar();
+      if (!contains(valid, key)) error(it->first, ctx + key, "unknown key in " + what + "; " + valid_list(key, valid));
+    }
+  }
+
+  void sets(const YAML::Node& n, const std::string& key, std::vector<std::string>& out) {
+    if (!strings(n, key, out)) return;
+    std::size_t i = 0;
+    for (const auto& s : out) {
+      auto eq = s.find('=');
+      auto dot = s.find('.');
+      const YAML::Node at = n.IsSequence() ? n[i] : n;
+      ++i;
+      if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+        error(at, key, "'" + s + "': expected node.param=value (or clock.key=value), as for servoflow run --set");
+    }
+  }
+
+  void window(const YAML::Node& n, const std::string& key, TimeWindow& w) {
+    if (!n.IsMap()) {
+      error(n, key, "expected a map {from: seconds, to: seconds}, found " + describe(n));
+      return;
+    }
+    check_keys(n, key + ".", kWindowKeys, "a window");
+    if (n["from"]) number(n["from"], key + ".from", w.from);
+    if (n["to"]) number(n["to"], key + ".to", w.to);
+    if (w.from > w.to) {
+      char text[96];
+      std::snprintf(text, sizeof text, "from (%g s) is after to (%g s)", w.from, w.to);
+      error(n, key, text);
+    }
+  }
+
+  // `field: x` or `fields: [x, y]` (not both); `reference_field(s)` likewise, defaulting to the same names.
+  void field_pair(const YAML::Node& n, const std::string& ctx, const char* one, const char* many,
+                  std::vector<std::string>& out) {
+    if (n[one] && n[many]) {
+      error(n[many], ctx + many, std::string("give either '") + one + "' or '" + many + "', not both");
+      return;
+    }
+    if (n[one]) {
+      std::string s;
+      if (string(n[one], ctx + one, s)) out = {s};
+    } else if (n[many]) {
+      if (strings(n[many], ctx + many, out) && out.empty()) error(n[many], ctx + many, "expected at least one field");
+    }
+  }
+
+  void record_where(const YAML::Node& n, std::map<std::string, ExperimentWhere>& key_where) {
+    for (auto it = n.begin(); it != n.end(); ++it) key_where[it->first.Scalar()] = where_of(file_, it->second);
+  }
+
+  // Keys that the kind does not use are errors: a forgotten `reference` on a max_abs would
+  // otherwise be silently ignored.
+  void only_for(const YAML::Node& n, const std::string& ctx, const std::string& key, const std::string& kind,
+                const std::vector<std::string>& kinds) {
+    if (n[key] && !contains(kinds, kind))
+      error(n[key], ctx + key, "not used by kind " + kind + "; it applies to: " + join(kinds));
+  }
+
+  void metric(const YAML::Node& n, const std::string& ctx, MetricSpec& m) {
+    m.where = where_of(file_, n);
+    record_where(n, m.key_where);
+    check_keys(n, ctx, kMetricKeys, "a metric");
+    std::string kind;
+    if (!n["kind"]) error(n, ctx + "kind", "missing; valid: " + join(kMetricKinds));
+    else if (string(n["kind"], ctx + "kind", kind) && !contains(kMetricKinds, kind))
+      error(n["kind"], ctx + "kind", "unknown metric kind '" + kind + "'; " + valid_list(kind, kMetricKinds));
+    for (std::size_t i = 0; i < kMetricKinds.size(); ++i)
+      if (kind == kMetricKinds[i]) m.kind = static_cast<MetricKind>(i);
+    if (!n["topic"]) error(n, ctx + "topic", "missing: the recorded topic the metric is computed on");
+    else if (string(n["topic"], ctx + "topic", m.topic) && m.topic[0] != '/')
+      error(n["topic"], ctx + "topic", "a topic name starts with '/', found '" + m.topic + "'");
+    field_pair(n, ctx, "field", "fields", m.fields);
+    if (m.fields.empty() && !n["field"] && !n["fields"])
+      error(n, ctx + "fields", "missing: the column(s) of the topic, e.g. field: position.0 or fields: [value.0, value.1]");
+    if (n["unit"]) string(n["unit"], ctx + "unit", m.unit);
+    if (n["description"]) string(n["description"], ctx + "description", m.description);
+    if (n["window"]) window(n["window"], ctx + "window", m.window);
+    if (kind.empty() || !contains(kMetricKinds, kind)) return;
+
+    const std::vector<std::string> error_kinds = {"max_abs_error", "rms_error", "mean_abs_error"};
+    for (const char* k : {"reference", "reference_field", "reference_fields"}) only_for(n, ctx, k, kind, error_kinds);
+    only_for(n, ctx, "threshold", kind, {"any_abs_at_least"});
+    if (is_error_metric(m.kind)) {
+      if (!n["reference"]) error(n, ctx + "reference", "missing: kind " + kind + " compares topic with a reference topic");
+      else if (string(n["reference"], ctx + "reference", m.reference) && m.reference[0] != '/')
+        error(n["reference"], ctx + "reference", "a topic name starts with '/', found '" + m.reference + "'");
+      field_pair(n, ctx, "reference_field", "reference_fields", m.reference_fields);
+      if (m.reference_fields.empty()) m.reference_fields = m.fields;
+      if (m.reference_fields.size() != m.fields.size())
+        error(n["reference_fields"] ? n["reference_fields"] : n, ctx + "reference_fields",
+              std::to_string(m.reference_fields.size()) + " reference fields for " + std::to_string(m.fields.size()) +
+                  " fields; they are paired in order");
+    }
+    if (m.kind == MetricKind::any_abs_at_least) {
+      if (!n["threshold"]) error(n, ctx + "threshold", "missing: any_abs_at_least needs a threshold");
+      else number(n["threshold"], ctx + "threshold", m.threshold);
+    }
+  }
+
+  void plot(const YAML::Node& n, const std::string& ctx, PlotSpec& p) {
+    p.where = where_of(file_, n);
+    record_where(n, p.key_where);
+    check_keys(n, ctx, kPlotKeys, "a plot");
+    std::string kind = "time";
+    if (n["kind"] && string(n["kind"], ctx + "kind", kind) && !contains(kPlotKinds, kind))
+      error(n["kind"], ctx + "kind", "unknown plot kind '" + kind + "'; " + valid_list(kind, kPlotKinds));
+    for (std::size_t i = 0; i < kPlotKinds.size(); ++i)
+      if (kind == kPlotKinds[i]) p.kind = static_cast<PlotKind>(i);
+    if (!n["topic"]) error(n, ctx + "topic", "missing: the recorded topic to draw");
+    else if (string(n["topic"], ctx + "topic", p.topic) && p.topic[0] != '/')
+      error(n["topic"], ctx + "topic", "a topic name starts with '/', found '" + p.topic + "'");
+    if (n["reference_label"]) string(n["reference_label"], ctx + "reference_label", p.reference_label);
+    for (const char* k : {"title", "xlabel", "ylabel", "unit"}) {
+      if (!n[k]) continue;
+      std::string v;
+      string(n[k], ctx + k, v);
+      if (std::string(k) == "title") p.title = v;
+      else if (std::string(k) == "xlabel") p.xlabel = v;
+      else if (std::string(k) == "ylabel") p.ylabel = v;
+      else p.unit = v;
+    }
+    if (p.title.empty()) p.title = p.name;
+    if (n["window"]) window(n["window"], ctx + "window", p.window);
+    if (n["runs"]) {
+      const YAML::Node r = n["runs"];
+      if (!(r.IsScalar() && r.Scalar() == "all")) strings(r, ctx + "runs", p.runs);
+    }
+    if (!contains(kPlotKinds, kind)) return;
+    only_for(n, ctx, "x_field", kind, {"xy"});
+    only_for(n, ctx, "y_field", kind, {"xy"});
+    only_for(n, ctx, "field", kind, {"time", "error"});
+    only_for(n, ctx, "fields", kind, {"time", "error"});
+    only_for(n, ctx, "labels", kind, {"time", "error"});
+    if (p.kind == PlotKind::xy) {
+      for (const char* k : {"x_field", "y_field"}) {
+        if (!n[k]) error(n, ctx + k, "missing: an xy plot draws y_field against x_field, e.g. x_field: pose.0, y_field: pose.2");
+        else string(n[k], ctx + k, std::string(k) == "x_field" ? p.x_field : p.y_field);
+      }
+      only_for(n, ctx, "reference_field", kind, {"time", "error"});
+      only_for(n, ctx, "reference_fields", kind, {"time", "error"});
+    } else {
+      field_pair(n, ctx, "field", "fields", p.fields);
+      if (!n["field"] && !n["fields"]) error(n, ctx + "fields", "missing: the column(s) to draw, e.g. fields: [position.0]");
+      if (n["labels"] && strings(n["labels"], ctx + "labels", p.labels) && p.labels.size() != p.fields.size())
+        error(n["labels"], ctx + "labels",
+              std::to_string(p.labels.size()) + " labels for " + std::to_string(p.fields.size()) + " fields");
+      field_pair(n, ctx, "reference_field", "reference_fields", p.reference_fields);
+      if (p.reference_fields.empty()) p.reference_fields = p.fields;
+      if ((n["reference_field"] || n["reference_fields"]) && !n["reference"])
+        error(n, ctx + "reference", "missing: reference fields were given without a reference topic");
+      if (p.reference_fields.size() != p.fields.size())
+        error(n, ctx + "reference_fields", std::to_string(p.reference_fields.size()) + " reference fields for " +
+                                               std::to_string(p.fields.size()) + " fields; they are paired in order");
+    }
+    if (n["reference_label"] && !n["reference"])
+      error(n["reference_label"], ctx + "reference_label", "there is no reference topic to label");
+    if (p.kind == PlotKind::error && !n["reference"])
+      error(n, ctx + "reference", "missing: an error plot draws reference - topic");
+    if (n["reference"] && string(n["reference"], ctx + "reference", p.reference) && p.reference[0] != '/')
+      error(n["reference"], ctx + "reference", "a topic name starts with '/', found '" + p.reference + "'");
+  }
+
+  // A list of maps, each with a unique, file-safe name.
+  template <class Spec, class Fn>
+  void entries(const YAML::Node& list, const std::string& key, std::vector<Spec>& out, Fn&& parse_one) {
+    if (!list.IsSequence()) {
+      error(list, key, "expected a list of maps, each with a name (- {name: ..., ...}), found " + describe(list));
+      return;
+    }
+    std::set<std::string> seen;
+    std::size_t i = 0;
+    for (const auto& item : list) {
+      const std::string ctx = key + "[" + std::to_string(i++) + "].";
+      if (!item.IsMap()) {
+        error(item, ctx.substr(0, ctx.size() - 1), "expected a map with a name, found " + describe(item));
+        continue;
+      }
+      Spec s;
+      if (!item["name"]) {
+        error(item, ctx + "name", "missing: every entry of " + key + " has a name");
+      } else if (string(item["name"], ctx + "name", s.name)) {
+        if (!safe_name(s.name))
+          error(item["name"], ctx + "name", "'" + s.name + "': use letters, digits, '_', '-' and '.' (it names a file)");
+        else if (!seen.insert(s.name).second)
+          error(item["name"], ctx + "name", "'" + s.name + "' is used twice in " + key);
+      }
+      parse_one(item, s.name.empty() ? ctx : key + "." + s.name + ".", s);
+      out.push_back(std::move(s));
+    }
+  }
+
+ private:
+  std::string file_;
+  Diagnostics& diag_;
+};
+
+}  // namespace
+
+ExperimentSpec load_experiment(const std::string& path) {
+  Diagnostics diag;
+  ExperimentSpec x;
+  x.file = path;
+  x.name = fs::path(path).stem().string();
+  YAML::Node root;
+  if (!fs::exists(path)) {
+    diag.error({path, 0, 0}, "", "", "cannot open '" + path + "': no such file");
+    throw ExperimentError(diag.format());
+  }
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    diag.error({path, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax: " + e.msg);
+    throw ExperimentError(diag.format());
+  } catch (const YAML::BadFile&) {
+    diag.error({path, 0, 0}, "", "", "cannot read '" + path + "'");
+    throw ExperimentError(diag.format());
+  }
+  Parser p(path, diag);
+  if (!root.IsMap()) {
+    p.error(root, "", "an experiment file is a map with 'graph', 'runs', 'metrics' and 'plots'");
+    throw ExperimentError(diag.format());
+  }
+  p.check_keys(root, "", kTopKeys, "an experiment file");
+  if (root["experiment"]) p.string(root["experiment"], "experiment", x.name);
+  if (root["description"]) p.string(root["description"], "description", x.description);
+  if (!root["graph"]) {
+    p.error(root, "graph", "missing: the graph file the runs are made of (relative to this file)");
+  } else if (p.string(root["graph"], "graph", x.graph)) {
+    fs::path g = fs::path(x.graph).is_absolute() ? fs::path(x.graph) : fs::path(path).parent_path() / x.graph;
+    if (!fs::exists(g))
+      p.error(root["graph"], "graph",
+              "cannot open '" + x.graph + "'" + (g.string() != x.graph ? " (looked for " + g.string() + ")" : "") +
+                  ": no such file (the graph is relative to the experiment file)");
+    x.graph = g.lexically_normal().string();
+  }
+  if (root["variants"]) p.strings(root["variants"], "variants", x.variants);
+  if (root["sets"]) p.sets(root["sets"], "sets", x.sets);
+
+  if (!root["runs"]) {
+    p.error(root, "runs", "missing: a list of runs, e.g. - {name: baseline}");
+  } else {
+    p.entries(root["runs"], "runs", x.runs, [&](const YAML::Node& n, const std::string& ctx, RunSpec& r) {
+      r.where = where_of(path, n);
+      p.check_keys(n, ctx, kRunKeys, "a run");
+      if (n["description"]) p.string(n["description"], ctx + "description", r.description);
+      if (n["variants"]) p.strings(n["variants"], ctx + "variants", r.variants);
+      if (n["sets"]) p.sets(n["sets"], ctx + "sets", r.sets);
+      if (r.name == "all") p.error(n["name"], ctx + "name", "'all' is reserved (a plot's runs: all)");
+    });
+    if (x.runs.empty() && root["runs"].IsSequence()) p.error(root["runs"], "runs", "expected at least one run");
+  }
+  if (root["metrics"])
+    p.entries(root["metrics"], "metrics", x.metrics,
+              [&](const YAML::Node& n, const std::string& ctx, MetricSpec& m) { p.metric(n, ctx, m); });
+  if (root["plots"])
+    p.entries(root["plots"], "plots", x.plots, [&](const YAML::Node& n, const std::string& ctx, PlotSpec& s) { p.plot(n, ctx, s); });
+
+  // Cross references: paper values name metrics, plots name runs.
+  std::vector<std::string> metric_names, run_names;
+  for (const auto& m : x.metrics)
+    if (!contains(metric_names, m.name)) metric_names.push_back(m.name);
+  for (const auto& r : x.runs)
+    if (!contains(run_names, r.name)) run_names.push_back(r.name);
+  if (root["runs"] && root["runs"].IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& n : root["runs"]) {
+      if (!n.IsMap() || i >= x.runs.size()) continue;  // entries() kept only the maps
+      RunSpec& r = x.runs[i++];
+      const YAML::Node paper = n["paper"];
+      if (!paper) continue;
+      const std::string ctx = "runs." + r.name + ".paper";
+      if (!paper.IsMap()) {
+        p.error(paper, ctx, "expected a map metric -> value, e.g. paper: {max_err_j1: 0.0008}");
+        continue;
+      }
+      for (auto it = paper.begin(); it != paper.end(); ++it) {
+        std::string metric = it->first.Scalar();
+        double v = 0;
+        if (!contains(metric_names, metric))
+          p.error(it->first, ctx + "." + metric, "no metric '" + metric + "'; " + valid_list(metric, metric_names));
+        else if (p.number(it->second, ctx + "." + metric, v))
+          r.paper[metric] = v;
+      }
+    }
+  }
+  if (root["plots"] && root["plots"].IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& n : root["plots"]) {
+      if (!n.IsMap() || i >= x.plots.size()) continue;
+      const PlotSpec& s = x.plots[i++];
+      for (const auto& r : s.runs)
+        if (!contains(run_names, r))
+          p.error(n["runs"], "plots." + s.name + ".runs", "no run '" + r + "'; " + valid_list(r, run_names) + " (or all)");
+    }
+  }
+  if (!diag.ok()) throw ExperimentError(diag.format());
+  return x;
+}
+
+}  // namespace servoflow

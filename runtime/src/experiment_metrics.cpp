@@ -1,0 +1,133 @@
+// Metrics of an experiment, computed from one run's recording.
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "diagnostics.hpp"
+#include "servoflow/experiment.hpp"
+#include "servoflow/recording.hpp"
+
+namespace servoflow {
+
+namespace {
+
+ExperimentWhere key_or_entry(const MetricSpec& m, const std::string& key) {
+  auto it = m.key_where.find(key);
+  return it != m.key_where.end() ? it->second : m.where;
+}
+
+// Accumulates over every (sample, field) pair that takes part.
+struct Accumulator {
+  MetricKind kind;
+  double threshold;
+  std::size_t n = 0;
+  double max_abs = 0, sum = 0, sum_abs = 0, sum_sq = 0;
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  bool hit = false;
+  bool nan = false;
+
+  void add(double v) {
+    if (std::isnan(v)) nan = true;
+    ++n;
+    double a = std::abs(v);
+    max_abs = std::max(max_abs, a);
+    sum += v;
+    sum_abs += a;
+    sum_sq += v * v;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    if (a >= threshold) hit = true;
+  }
+  double value() const {
+    if (nan) return std::numeric_limits<double>::quiet_NaN();
+    const double N = static_cast<double>(n);
+    switch (kind) {
+      case MetricKind::max_abs_error:
+      case MetricKind::max_abs: return max_abs;
+      case MetricKind::rms_error: return std::sqrt(sum_sq / N);
+      case MetricKind::mean_abs_error: return sum_abs / N;
+      case MetricKind::mean: return sum / N;
+      case MetricKind::min: return lo;
+      case MetricKind::max: return hi;
+      case MetricKind::any_abs_at_least: return hit ? 1.0 : 0.0;
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std::string& run_dir) {
+  std::map<std::string, std::shared_ptr<TopicRecording>> cache;
+  std::map<std::string, std::string> read_error;
+  auto topic = [&](const std::string& name) -> const TopicRecording* {
+    if (cache.count(name)) return cache[name].get();
+    if (read_error.count(name)) return nullptr;
+    try {
+      cache[name] = std::make_shared<TopicRecording>(read_topic(run_dir, name));
+      return cache[name].get();
+    } catch (const RecordingError& e) {
+      read_error[name] = e.what();
+      return nullptr;
+    }
+  };
+
+  std::vector<MetricValue> out;
+  for (const MetricSpec& m : spec.metrics) {
+    MetricValue v;
+    auto fail = [&](const std::string& key, const std::string& message) {
+      v.ok = false;
+      v.error = spec.diagnostic(key_or_entry(m, key), "metrics." + m.name + "." + key, message);
+    };
+    const TopicRecording* t = topic(m.topic);
+    const TopicRecording* r = is_error_metric(m.kind) ? topic(m.reference) : nullptr;
+    Accumulator acc{m.kind, m.threshold};
+    if (!t) {
+      fail("topic", read_error[m.topic]);
+    } else if (is_error_metric(m.kind) && !r) {
+      fail("reference", read_error[m.reference]);
+    } else {
+      v.ok = true;
+      for (std::size_t f = 0; f < m.fields.size() && v.ok; ++f) {
+        const std::string& field = m.fields[f];
+        if (t->field_index(field) < 0) {
+          fail(m.key_where.count("field") ? "field" : "fields",
+               m.topic + " has no field '" + field + "'; " + valid_list(field, t->fields));
+          break;
+        }
+        if (is_error_metric(m.kind)) {
+          const std::string& rf = m.reference_fields[f];
+          if (r->field_index(rf) < 0) {
+            std::string key = m.key_where.count("reference_field")    ? "reference_field"
+                              : m.key_where.count("reference_fields") ? "reference_fields"
+                                                                      : "reference";
+            fail(key, m.reference + " has no field '" + rf + "'; " + valid_list(rf, r->fields));
+            break;
+          }
+          ErrorSeries e = tracking_error(*t, field, *r, rf);
+          for (std::size_t i = 0; i < e.t_ns.size(); ++i)
+            if (m.window.contains(e.t_ns[i])) acc.add(e.error[i]);
+        } else {
+          const std::vector<double>& c = t->column(field);
+          for (std::size_t i = 0; i < c.size(); ++i)
+            if (m.window.contains(t->t_ns[i])) acc.add(c[i]);
+        }
+      }
+      if (v.ok && acc.n == 0)
+        fail(m.window.from > -1e300 || m.window.to < 1e300 ? "window" : "topic",
+             is_error_metric(m.kind) ? "no sample of " + m.reference + " has a sample of " + m.topic +
+                                           " at or before it inside the window"
+                                     : "no samples of " + m.topic + " inside the window");
+    }
+    if (v.ok) {
+      v.value = acc.value();
+      v.samples = acc.n;
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+}  // namespace servoflow
