@@ -12,7 +12,7 @@ packages=(
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
-  gnuplot-nox
+  gnuplot-nox   # plots (servoflow plot / experiment): its pngcairo and svg terminals work headless
 )
 
 missing=()
