@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <string>
 
+#include "experiment_runner.hpp"
+#include "plot.hpp"
 #include "servoflow/runner.hpp"
 
 namespace {
@@ -76,6 +78,40 @@ int main(int argc, char** argv) {
   graph_cmd->add_flag("--dot", dot_flag, "Graphviz output (the default and only format)");
   graph_cmd->add_option("--out,-o", dot_out, "write to this file instead of stdout");
 
+  servoflow::ExperimentOptions exp;
+  auto* exp_cmd = app.add_subcommand(
+      "experiment", "run every run of an experiment file, compute its metrics, write summary.csv, summary.md and plots");
+  exp_cmd->add_option("file", exp.file, "experiment YAML file (README: Experiments)")->required()->check(CLI::ExistingFile);
+  exp_cmd->add_option("--out,-o", exp.out_dir, "output folder: runs/<run>/ recordings, summary.csv, summary.md, <plot>.png")
+      ->required();
+  exp_cmd->add_option("--jobs,-j", exp.jobs, "runs at a time (default: the number of cores)")->check(CLI::PositiveNumber);
+  exp_cmd->add_option("--domain", exp.domain, "first DDS domain id; concurrent runs use domain .. domain+jobs-1 (default 0)")
+      ->check(CLI::Range(0, 232));
+  // One value per flag, so `--set a=1 FILE` does not take FILE for a second override.
+  exp_cmd->add_option("--set,-s", exp.sets, "override for every run, after the file's own: node.param=value (repeatable)")
+      ->allow_extra_args(false);
+  exp_cmd->add_option("--run", exp.only, "make only this run (repeatable; default: all)")->allow_extra_args(false);
+  exp_cmd->add_flag("--keep-going,-k", exp.keep_going,
+                    "exit 0 even when some runs failed (they still run to the end and are marked failed in the summary)");
+  exp_cmd->add_flag("--no-progress", [&](std::int64_t) { exp.progress = false; }, "no progress line");
+
+  servoflow::plot::PlotOptions plot;
+  auto* plot_cmd = app.add_subcommand("plot", "plot recorded topics (servoflow run --record DIR) to a PNG or SVG file");
+  plot_cmd->add_option("dirs", plot.dirs, "recording folder(s); with several, one line per folder, named after it")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  plot_cmd->add_option("--out,-o", plot.out, "output file, .png or .svg")->required();
+  plot_cmd->add_option("--topics,-t", plot.topics, "topics to plot (default: every recorded topic)");
+  plot_cmd->add_option("--fields,-f", plot.fields, "fields to plot, e.g. position.0 value.1 (default: all)");
+  plot_cmd->add_option("--xy", plot.xy, "x_field,y_field: a path plot (e.g. pose.0,pose.2 for x-z) instead of time plots");
+  plot_cmd->add_option("--error", plot.error_reference, "plot REFERENCE - topic (same field names), joined by time stamp");
+  plot_cmd->add_option("--reference", plot.reference, "also draw this topic's same fields dashed (from the first folder)");
+  plot_cmd->add_option("--title", plot.title, "plot title (default: the topics)");
+  plot_cmd->add_option("--ylabel", plot.ylabel, "y axis text (default: the fields)");
+  plot_cmd->add_option("--unit", plot.unit, "unit of the plotted values, shown on the axis as [unit]");
+  plot_cmd->add_option("--from", plot.from, "start of the time window, s");
+  plot_cmd->add_option("--to", plot.to, "end of the time window, s");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -100,5 +136,7 @@ int main(int argc, char** argv) {
   if (*check_cmd) return servoflow::check_graph(check);
   if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
+  if (*exp_cmd) return servoflow::run_experiment(exp);
+  if (*plot_cmd) return servoflow::plot::plot_recordings(plot);
   return servoflow::kExitUsage;
 }
