@@ -1,0 +1,117 @@
+// graphs/two_link/ablation.yaml end to end through `servoflow experiment` (7 runs, 2 at a time,
+// DDS domains 110-111): the hybrid law beats each of the paper's three ablations by an order of
+// magnitude, the three ablations land near the paper's figures, every run stays inside the 24 V
+// supply except sampled_no_filter, which the experiment file and the README say saturates; the
+// summary's max joint-1 error agrees with the one computed here from the recorded CSVs; every
+// plot is a PNG. Prints the summary table and the wall time of the whole experiment.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace fs = std::filesystem;
+using servoflow::test::Child;
+using servoflow::test::Csv;
+using servoflow::test::read_csv;
+using servoflow::test::slurp;
+
+namespace {
+
+std::map<std::string, std::map<std::string, std::string>> read_summary(const fs::path& file) {
+  std::map<std::string, std::map<std::string, std::string>> out;
+  std::ifstream in(file);
+  std::string line;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::stringstream s(l);
+    for (std::string f; std::getline(s, f, ',');) v.push_back(f);
+    if (!l.empty() && l.back() == ',') v.push_back("");
+    return v;
+  };
+  std::getline(in, line);
+  const auto header = split(line);
+  while (std::getline(in, line)) {
+    auto cells = split(line);
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) out[cells[0]][header[i]] = cells[i];
+  }
+  return out;
+}
+
+TEST(Ablation, HybridBeatsTheAblationsAndOnlyTheUnfilteredSampledRunSaturates) {
+  const fs::path out = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / "ablation";
+  fs::remove_all(out);
+  const auto t0 = std::chrono::steady_clock::now();
+  Child c({"experiment", SERVOFLOW_SOURCE_DIR "/graphs/two_link/ablation.yaml", "--out", out.string(), "--jobs", "2",
+           "--domain", "110"});
+  ASSERT_EQ(c.wait(), 0) << c.err();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("[ ablation ] whole experiment (7 runs, 2 jobs, metrics, 11 plots): %.2f s wall\n%s", wall, c.err().c_str());
+
+  auto s = read_summary(out / "summary.csv");
+  const std::vector<std::string> runs = {"hybrid", "no_computed_torque", "no_feedforward", "state_feedback_only",
+                                         "hybrid_measured", "sampled", "sampled_no_filter"};
+  ASSERT_EQ(s.size(), runs.size());
+  auto v = [&](const std::string& run, const std::string& metric) { return std::stod(s.at(run).at(metric)); };
+  for (const auto& r : runs) ASSERT_EQ(s[r]["status"], "ok") << r;
+
+  // The paper's max joint-1 errors (Figs. 4, 8, 10, 11).
+  const std::map<std::string, double> paper = {
+      {"no_computed_torque", 0.05}, {"no_feedforward", 0.020}, {"state_feedback_only", 0.062}};
+  const double hybrid = v("hybrid", "max_err_j1");
+  for (const auto& [run, value] : paper) {
+    EXPECT_LT(10 * hybrid, v(run, "max_err_j1")) << run << ": the hybrid law is an order of magnitude better";
+    EXPECT_NEAR(v(run, "max_err_j1"), value, 0.10 * value) << run << " against the paper";
+    EXPECT_LT(v("hybrid", "rms_err_j1"), v(run, "rms_err_j1")) << run;
+  }
+  // The paper's 0.0008 rad: servoflow gets 2.2x that from the reference's acceleration steps
+  // (README, interpretation.md); a regression beyond 3x would be a real change.
+  EXPECT_GT(hybrid, 0.0008);
+  EXPECT_LT(hybrid, 3 * 0.0008);
+
+  for (const auto& r : runs) {
+    if (r == "sampled_no_filter") continue;
+    EXPECT_LT(v(r, "peak_voltage"), 24.0) << r;
+    EXPECT_EQ(v(r, "voltage_limit_hit"), 0.0) << r;
+  }
+  EXPECT_EQ(v("sampled_no_filter", "voltage_limit_hit"), 1.0) << "expected to saturate (README)";
+  EXPECT_EQ(v("sampled_no_filter", "peak_voltage"), 24.0);
+  // The computed tau of the desired motion is the same whatever the controller does.
+  EXPECT_EQ(s["hybrid"]["peak_load_torque"], s["state_feedback_only"]["peak_load_torque"]);
+
+  // max |q_d - q| on joint 1 from the CSVs, joined on equal time stamps (both at 10 kHz).
+  const Csv ref = read_csv(out / "runs" / "hybrid" / "two_link.reference.csv");
+  const Csv plant = read_csv(out / "runs" / "hybrid" / "two_link.plant_state.csv");
+  ASSERT_EQ(ref.rows.size(), plant.rows.size());
+  const int rp = ref.column("position.0"), pp = plant.column("position.0");
+  double max_err = 0;
+  for (std::size_t i = 0; i < ref.rows.size(); ++i) {
+    ASSERT_EQ(ref.rows[i][0], plant.rows[i][0]);
+    max_err = std::max(max_err, std::abs(ref.rows[i][static_cast<std::size_t>(rp)] - plant.rows[i][static_cast<std::size_t>(pp)]));
+  }
+  EXPECT_DOUBLE_EQ(hybrid, max_err);
+
+  const std::string md = slurp(out / "summary.md");
+  EXPECT_NE(md.find("| max_err_j1 [rad] | max_err_j1 paper [rad] |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.0008 |"), std::string::npos) << md;
+  std::printf("%s", md.substr(0, md.find("## Runs")).c_str());
+  std::size_t plots = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    if (e.path().extension() != ".png") continue;
+    ++plots;
+    const std::string png = slurp(e.path());
+    EXPECT_GT(png.size(), 10000u) << e.path();
+    EXPECT_EQ(png.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << e.path();
+  }
+  EXPECT_EQ(plots, 11u);
+}
+
+}  // namespace
