@@ -113,6 +113,22 @@ void bench_rtf(int repeat) {
   }
 }
 
+// The two-link paper's graph: 2 s simulated, every block at 10 kHz, plant RK4 at 1e-5 s.
+void bench_two_link(int repeat) {
+  std::vector<double> rtf;
+  for (int i = 0; i < repeat; ++i) {
+    RunReport r = run_once(SERVOFLOW_SOURCE_DIR "/graphs/two_link/hybrid.yaml", 94);
+    if (r.exit_code != 0) {
+      std::fprintf(stderr, "run failed: %s\n", r.message.c_str());
+      return;
+    }
+    rtf.push_back(r.simulated_s / r.wall_s);
+  }
+  std::printf("two_link/hybrid.yaml lockstep, 2 s simulated, 10 kHz blocks, plant RK4 at 1e-5 s:\n"
+              "  real-time factor median %.1fx (min %.1fx, max %.1fx) over %d runs\n",
+              median(rtf), *std::min_element(rtf.begin(), rtf.end()), *std::max_element(rtf.begin(), rtf.end()), repeat);
+}
+
 // In-process hop: a chain of N test.gain blocks; the extra time per instant per block is one
 // executor hop (slot write, seq/stamp, DDS write gate, next block's read) plus a trivial step().
 void bench_in_process_hop(int repeat) {
@@ -216,6 +232,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--repeat") repeat = std::atoi(argv[i + 1]);
   std::printf("servoflow runtime benchmarks (%u hardware threads)\n", std::thread::hardware_concurrency());
   bench_rtf(repeat);
+  bench_two_link(repeat);
   bench_in_process_hop(repeat);
   bench_cross_process_hop(10000);
   return 0;
