@@ -1,1 +1,2 @@
-servoflow_component_family()
+# The six-cable estimator solves forward kinematics on every update (kinematics).
+servoflow_component_family(DEPS servoflow::kinematics)
