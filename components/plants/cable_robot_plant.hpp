@@ -117,6 +117,7 @@ class CableRobotPlant {
     noise_.reset();
     s_ = CableRobotPlantState{};
     s_.pose = pose;
+    last_h_ = 0.0;
     evaluate(Vector6d::Zero());
     sample_sensors();
   }
@@ -128,8 +129,13 @@ class CableRobotPlant {
     s_.fk_failed = false;
     s_.fk_residual = 0.0;
     for (int k = 0; k < n; ++k) {
-      evaluate(duty);
+      // The kinematics of a drum state do not depend on the duty: the previous step's final
+      // evaluation is reused for the first substep (it is of the same drum state).
+      if (!kinematics_current_) update_kinematics();
+      solve_dynamics(duty);
       for (int i = 0; i < 6; ++i) motors_[static_cast<std::size_t>(i)].advance(s_.drum_accel[i], h);
+      kinematics_current_ = false;
+      last_h_ = h;
     }
     s_.time += dt;
     evaluate(duty);  // publish pose, rates and tensions consistent with the final drum state
@@ -139,6 +145,14 @@ class CableRobotPlant {
  private:
   // Pose from the drums, then the coupled tension / acceleration solve for the current drum state.
   void evaluate(const Vector6d& duty) {
+    update_kinematics();
+    solve_dynamics(duty);
+  }
+
+  // Pose by forward kinematics, started from the pose predicted over the last substep
+  // (X + h X_dot, which leaves LM one or two iterations), then the Jacobian, its derivative and
+  // the platform terms: everything that depends on the drum state alone.
+  void update_kinematics() {
     const double r = robot_.drum_radius();
     for (int i = 0; i < 6; ++i) {
       const auto& ms = motors_[static_cast<std::size_t>(i)].state();
@@ -146,7 +160,8 @@ class CableRobotPlant {
       s_.drum_speed[i] = ms.speed;
     }
     robot_.lengths_from_drum_angles(s_.drum_angle, lengths_);
-    const kinematics::FkResult fk = fk_.solve(lengths_, s_.pose);
+    const Vector6d guess = s_.pose + last_h_ * s_.pose_rate;
+    const kinematics::FkResult fk = fk_.solve(lengths_, guess.allFinite() ? guess : s_.pose);
     s_.fk_failed = s_.fk_failed || !fk.converged;
     s_.fk_residual = std::max(s_.fk_residual, fk.residual);
     s_.pose = fk.pose;
@@ -155,9 +170,18 @@ class CableRobotPlant {
     s_.pose_rate = lu_.solve(-r * s_.drum_speed);
     robot_.jacobian_dot(s_.pose, s_.pose_rate, s_j_dot_);
     const Matrix6d d = platform_.mass_matrix(s_.pose);
-    const Vector6d bias = platform_.coriolis(s_.pose, s_.pose_rate) + platform_.gravity_vector();
-    const Matrix6d d_sinv = d * lu_.inverse();  // D S_J^-1
-    const Vector6d sdot_xdot = s_j_dot_ * s_.pose_rate;
+    bias_ = platform_.coriolis(s_.pose, s_.pose_rate) + platform_.gravity_vector();
+    d_sinv_ = d * lu_.inverse();  // D S_J^-1
+    sdot_xdot_ = s_j_dot_ * s_.pose_rate;
+    kinematics_current_ = true;
+  }
+
+  // The coupled tension / drum-acceleration solve (class comment) for the current kinematics.
+  void solve_dynamics(const Vector6d& duty) {
+    const double r = robot_.drum_radius();
+    const Matrix6d& d_sinv = d_sinv_;
+    const Vector6d& bias = bias_;
+    const Vector6d& sdot_xdot = sdot_xdot_;
 
     // A drum released by the breakaway test changes the system, so iterate (at most once per drum).
     for (int pass = 0; pass < 7; ++pass) {
@@ -214,7 +238,10 @@ class CableRobotPlant {
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
   Eigen::Matrix<double, 6, 1> lengths_;
-  Matrix6d s_j_, s_j_dot_;
+  Matrix6d s_j_, s_j_dot_, d_sinv_;
+  Vector6d bias_, sdot_xdot_;
+  double last_h_ = 0.0;             // the last substep (s): predicts where the next FK starts
+  bool kinematics_current_ = false;  // update_kinematics() is of the current drum state
   Eigen::PartialPivLU<Matrix6d> lu_;
 };
 
