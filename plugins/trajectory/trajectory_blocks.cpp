@@ -1,6 +1,7 @@
 // Joint-space reference generators: thin adapters from components/trajectory to the SDK.
 //   trajectory.cosine   θ = offset + a − a·cos(π (t − t0)/T), held after t0 + T (the two-link paper)
 //   trajectory.quintic  point-to-point with zero velocity and acceleration at both ends
+//   (task space, TaskState: trajectory.parabola and trajectory.waypoints, see task_path_blocks.hpp)
 // Output `reference`: JointState[channels] (position, velocity, acceleration; effort 0).
 // Output `reference_rate`: JointState[channels], its time derivative field by field (position =
 // velocity, velocity = acceleration, acceleration = jerk; effort 0), i.e. ẋ_d for x_d =
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "servoflow/plugin.hpp"
+#include "task_path_blocks.hpp"
 #include "trajectory/cosine_profile.hpp"
 #include "trajectory/quintic_profile.hpp"
 
@@ -122,4 +124,8 @@ SERVOFLOW_PLUGIN("trajectory",
                  SERVOFLOW_BLOCK("trajectory.cosine", servoflow::CosineBlock,
                                  "a - a*cos(pi t/T) rise held after T (two-link paper's reference)"),
                  SERVOFLOW_BLOCK("trajectory.quintic", servoflow::QuinticBlock,
-                                 "quintic point-to-point move, zero velocity and acceleration at both ends"))
+                                 "quintic point-to-point move, zero velocity and acceleration at both ends"),
+                 SERVOFLOW_BLOCK("trajectory.parabola", servoflow::ParabolaBlock,
+                                 "ICaSbot paper's Eq. (20) parabola in task space (TaskState), held after 5.69 s"),
+                 SERVOFLOW_BLOCK("trajectory.waypoints", servoflow::WaypointsBlock,
+                                 "task-space quintic segments through waypoints (TaskState), stop or smooth blend"))
