@@ -1,1 +1,1 @@
-servoflow_plugin_family(DEPS servoflow::dynamics)
+servoflow_plugin_family(DEPS servoflow::dynamics servoflow::kinematics)

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "dynamics/two_link_arm.hpp"
+#include "cable_inverse_block.hpp"
 #include "servoflow/plugin.hpp"
 
 namespace servoflow {
@@ -87,4 +88,6 @@ class InverseDynamicsBlock : public Block {
 
 SERVOFLOW_PLUGIN("dynamics",
                  SERVOFLOW_BLOCK("dynamics.two_link_inverse", servoflow::InverseDynamicsBlock,
-                                 "two-link arm load torque tau = M qdd + C qd + G and dtau/dt, on the desired or measured motion"))
+                                 "two-link arm load torque tau = M qdd + C qd + G and dtau/dt, on the desired or measured motion"),
+                 SERVOFLOW_BLOCK("dynamics.cable_inverse", servoflow::CableInverseBlock,
+                                 "cable robot tensions T = -S_J^-T (D nu + C + g) with the PD of Eq. 3, and drum torques r T + J bdd + c bd"))
