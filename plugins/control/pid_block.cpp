@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/pid.hpp"
+#include "dual_pid_block.hpp"
 #include "hybrid_block.hpp"
 #include "servoflow/plugin.hpp"
 
@@ -117,4 +118,6 @@ class PidBlock : public Block {
 SERVOFLOW_PLUGIN("control", SERVOFLOW_BLOCK("control.pid", servoflow::PidBlock,
                                             "PID per channel: limits, anti-windup, D on measurement/error/rates, feedforward"),
                  SERVOFLOW_BLOCK("control.hybrid", servoflow::HybridBlock,
-                                 "hybrid computed-torque state-space control of third-order motors, with the paper's ablations"))
+                                 "hybrid computed-torque state-space control of third-order motors, with the paper's ablations"),
+                 SERVOFLOW_BLOCK("control.dual_pid", servoflow::DualPidBlock,
+                                 "ICaSbot Eq. (19): PWM feedforward + PID on drum angle/speed + PID on drum torque r T"))
