@@ -9,6 +9,7 @@
 #include <cmath>
 #include <optional>
 
+#include "cable_robot_plant_block.hpp"
 #include "estimation/encoder.hpp"
 #include "motor/dc_motor.hpp"
 #include "servoflow/plugin.hpp"
@@ -91,4 +92,6 @@ class DcMotorPlant : public Block {
 SERVOFLOW_PLUGIN("plant", SERVOFLOW_BLOCK("plant.dc_motor", servoflow::DcMotorPlant,
                                           "geared PM DC motor with armature inductance, RK4; publishes state and encoder counts"),
                  SERVOFLOW_BLOCK("plant.two_link", servoflow::TwoLinkPlantBlock,
-                                 "two-link arm with two third-order DC motors, RK4; publishes state, encoder counts, load torque"))
+                                 "two-link arm with two third-order DC motors, RK4; publishes state, encoder counts, load torque"),
+                 SERVOFLOW_BLOCK("plant.cable_robot", servoflow::CableRobotPlantBlock,
+                                 "six-cable ICaSbot: drum motors per Tables 2-3, rigid cables and platform; pose, drums, encoders, load cells"))
