@@ -1,1 +1,1 @@
-servoflow_plugin_family(DEPS servoflow::estimation)
+servoflow_plugin_family(DEPS servoflow::estimation servoflow::kinematics)

@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "cable_estimator_block.hpp"
 #include "estimation/encoder.hpp"
 #include "servoflow/plugin.hpp"
 
@@ -76,4 +77,6 @@ class EncoderEstimatorBlock : public Block {
 }  // namespace servoflow
 
 SERVOFLOW_PLUGIN("estimator", SERVOFLOW_BLOCK("estimator.encoder", servoflow::EncoderEstimatorBlock,
-                                              "encoder counts to angle, filtered speed and acceleration"))
+                                              "encoder counts to angle, filtered speed and acceleration"),
+                 SERVOFLOW_BLOCK("estimator.cable", servoflow::CableEstimatorBlock,
+                                 "six-cable robot: encoders -> drum angles/speeds -> pose by forward kinematics; load cells -> tensions"))
