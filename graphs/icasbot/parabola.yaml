@@ -1,0 +1,201 @@
+# ICaSbot tracking the parabola of Eq. (20) (Korayem et al., Section 5, Figs. 14-17): the platform
+# moves from (0, 0, 0.85) m to (0.05, 0, 1.10) m in 5.69 s (Z down: it descends), then holds.
+#
+#   trajectory ─ reference_pose ─┬─> ik ─ drum_reference ─┬──────────────> pwm_map ─ pwm_feedforward ─┐
+#                                │                        │                  ^ motor_torque          │
+#                                └─> dynamics ─ tension, motor_torque ───────┘                       v
+#                                      ^ estimated_pose        └ tension ─────────────────────> controller
+#                                      │                                          drum_state ─────^  │ pwm_command
+#                                  estimator <─ sensors ─ plant (1 kHz) <─ pwm ─ driver <────────────┘
+#
+# Controller variants (the paper's comparison; one at a time):
+#   eq19               the default: Eq. (12) feedforward with tau from the inverse dynamics
+#                      (Eqs. 2-3, 6-7) + PID on drum angle/speed (Eq. 18) + PID on drum torque
+#                      r T_d - r T from the load cells (Eq. 19). (An empty overlay, for naming.)
+#   eq18               the same without the torque PID
+#   speed_feedforward  Eq. (12) with tau = 0 (speed-only feedforward) + the Eq. (18) PID
+#   traditional        the Eq. (18) PID on the encoders alone, no feedforward ("traditional approach
+#                      of motor control (using just the encoder feedback)", Fig. 14)
+#   waypoints          trajectory.waypoints through four task-space poses instead of Eq. (20)
+# Rate variant, combinable with any of the above (in either order):
+#   step_200ms         the paper's 0.2 s control step (Section 4.1): trajectory, ik, dynamics, pwm_map,
+#                      controller and driver at 5 Hz, the duty held for 0.2 s. The estimator keeps
+#                      sampling the encoders at 100 Hz (the board reads them continuously).
+# Default rates: control at 100 Hz, plant at 1 kHz (2 substeps of 0.5 ms per tick).
+# Duration: 5.69 s, the path of Eq. (20) ("0 <= t <= 5.69"). hold_end runs to 6.5 s with the end
+# pose held: the printed path stops from 8.8 cm/s to rest within one control step, and with the
+# assumed geometry and motors the hard braking that follows slackens a cable (a plant fault); see
+# the report in tests/plugins/test_icasbot_graph.cpp.
+#
+# Gains. Eq. (18): Table 4's kp 0.035, ki 0.02, kd 0.004 read as duty fraction per rad
+# (interpretation.md). Eq. (19)'s torque PID gains are not published; servoflow's choice:
+#   torque.kp = 1.0 fraction per N*m: about the PWM map's own torque sensitivity a (1.04-1.30
+#     fraction per N*m in Table 3), so a torque error is corrected by roughly the duty the map would
+#     give it;
+#   torque.ki = 1.0 fraction per N*m*s, torque.limit = 0.05: a slow trim whose integral cannot
+#     exceed 5 % duty (it would otherwise fight the angle integrator over a tension bias);
+#   torque.kd = 0: the load cells are noisy and give no rate.
+# Eq. (3)'s K_P, K_D (not published): 4 1/s^2 and 4 1/s on every DOF, critically damped at 2 rad/s,
+# so that w_n T = 0.4 at the paper's 0.2 s step too. (100 and 20, w_n = 10 rad/s, track slightly
+# better at 100 Hz but at 0.2 s, w_n T = 2, the loop through the tension reference, the torque
+# term of Eq. 12 and the torque PID oscillates with a 0.4 s period until a cable goes slack at
+# 3.4 s.) The same gains serve both rates so the comparison changes one thing only.
+# The inverse dynamics' tau includes J beta_ddot_d with the drum inertia of the robot file and
+# c = 0 (viscous losses are inside Table 3's speed polynomial).
+#
+# Infeasible desired tensions (slack, ill-conditioned S_J) are logged once by dynamics.cable_inverse
+# and counted; a slack cable in the PLANT stops the run with a fault (see the blocks' headers).
+
+graph: icasbot_parabola
+include: [robot.yaml]
+clock: {mode: lockstep, period: 1ms, duration: 5.69s}   # the path of Eq. (20); hold_end runs on
+
+nodes:
+  trajectory:
+    plugin: trajectory.parabola
+    rate: 100Hz
+    params: {duration: 5.69, x_travel_cm: 5.0, z_offset_cm: 85.0, scale: 0.01, z_axis: down}
+    outputs: {reference: /icasbot/reference_pose}
+
+  ik:
+    plugin: kinematics.cable_ik
+    rate: 100Hz
+    params:
+      geometry: ${geometry}
+    inputs: {reference: /icasbot/reference_pose}
+    outputs: {drum_reference: /icasbot/drum_reference}
+
+  dynamics:
+    plugin: dynamics.cable_inverse
+    rate: 100Hz
+    params:
+      geometry: ${geometry}
+      platform: ${platform}
+      kp: [4, 4, 4, 4, 4, 4]
+      kd: [4, 4, 4, 4, 4, 4]
+      motor:
+        J: ${motors.inertia}
+        c: 0.0
+      evaluate_at: measured
+    inputs:
+      reference: /icasbot/reference_pose
+      measured: /icasbot/estimated_pose
+      drum_reference: /icasbot/drum_reference
+    outputs: {tension: /icasbot/tension, motor_torque: /icasbot/motor_torque}
+
+  pwm_map:
+    plugin: pwm_map.icasbot
+    rate: 100Hz
+    params:
+      tables: ${pwm_tables}
+      regime: auto
+      transient_duration: 0.2
+      torque: input
+    inputs: {drum_reference: /icasbot/drum_reference, motor_torque: /icasbot/motor_torque}
+    outputs: {feedforward: /icasbot/pwm_feedforward}
+
+  controller:
+    plugin: control.dual_pid
+    rate: 100Hz
+    params:
+      channels: 6
+      kp: 0.035
+      ki: 0.02
+      kd: 0.004
+      pid_units: {pwm: fraction, angle: rad}
+      torque: {kp: 1.0, ki: 1.0, kd: 0.0, limit: 0.05}
+      drum_radius: ${geometry.drum_radius}
+      output_min: -1.0
+      output_max: 1.0
+      anti_windup: clamp
+    inputs:
+      drum_reference: /icasbot/drum_reference
+      measured: /icasbot/drum_state
+      feedforward: /icasbot/pwm_feedforward
+      tension_reference: /icasbot/tension
+    outputs: {command: /icasbot/pwm_command}
+
+  driver:
+    plugin: driver.sim           # the L298-like H-bridge: sign = direction, |duty| <= 1
+    rate: 100Hz
+    params: {channels: 6, min: -1.0, max: 1.0, unit: "1"}
+    inputs: {command: /icasbot/pwm_command}
+    outputs: {applied: /icasbot/pwm}
+
+  plant:
+    plugin: plant.cable_robot
+    rate: 1kHz
+    params:
+      geometry: ${geometry}
+      platform: ${platform}
+      motors: ${motors}
+      plant_mismatch: 1.0
+      substep: 5.0e-4          # 2 substeps per tick: tracking within 1e-5 m of 0.2 ms substeps, tensions within 0.01 N
+      counts_per_rev: ${encoders.counts_per_rev}
+      load_cell_noise_std: ${load_cells.noise_std}
+      seed: ${load_cells.seed}
+    inputs: {pwm: /icasbot/pwm}
+    outputs:
+      pose: /icasbot/plant_pose
+      drum_state: /icasbot/plant_drum_state
+      sensors: /icasbot/sensors
+
+  estimator:
+    plugin: estimator.cable
+    rate: 100Hz
+    params:
+      geometry: ${geometry}
+      counts_per_rev: ${encoders.counts_per_rev}
+      velocity_filter_hz: 20.0
+    inputs: {sensors: /icasbot/sensors}
+    outputs: {drum_state: /icasbot/drum_state, pose: /icasbot/estimated_pose}
+
+variants:
+  eq19:
+    description: Eq. (19), the default (speed + torque feedforward, PID on drum angle/speed and on torque)
+    nodes: {}
+  eq18:
+    description: Eq. (18) with the full Eq. (12) feedforward; no torque PID
+    nodes:
+      controller:
+        params: {torque: {kp: 0.0, ki: 0.0, kd: 0.0}}
+        inputs: {tension_reference: null}
+  speed_feedforward:
+    description: Eq. (12) with tau = 0 (speed-only feedforward) + the Eq. (18) PID
+    nodes:
+      pwm_map: {params: {torque: zero}, inputs: {motor_torque: null}}
+      controller:
+        params: {torque: {kp: 0.0, ki: 0.0, kd: 0.0}}
+        inputs: {tension_reference: null}
+  traditional:
+    description: the Eq. (18) PID on the encoders only, no feedforward (the paper's traditional approach)
+    nodes:
+      controller:
+        params: {torque: {kp: 0.0, ki: 0.0, kd: 0.0}}
+        inputs: {feedforward: null, tension_reference: null}
+  hold_end:
+    description: run to 6.5 s with the end pose of Eq. (20) held (the abrupt stop at 5.69 s)
+    clock: {duration: 6.5s}
+  waypoints:
+    description: the same robot and controller on a task-space waypoint path (smooth quintic
+      blend, rising and falling, with a small yaw) instead of Eq. (20)
+    nodes:
+      trajectory:
+        plugin: trajectory.waypoints
+        params:
+          times: [0.0, 1.5, 3.5, 5.5]
+          points:
+            - [0.0, 0.0, 0.85, 0.0, 0.0, 0.0]
+            - [0.03, 0.02, 0.92, 0.0, 0.0, 0.0]
+            - [-0.02, 0.01, 1.02, 0.0, 0.0, 0.02]
+            - [0.0, 0.0, 0.95, 0.0, 0.0, 0.0]
+          blend: smooth
+  step_200ms:
+    description: the paper's 0.2 s control step (duty held 0.2 s); encoders still sampled at 100 Hz
+    nodes:
+      trajectory: {rate: 5Hz}
+      ik: {rate: 5Hz}
+      dynamics: {rate: 5Hz}
+      pwm_map: {rate: 5Hz}
+      controller: {rate: 5Hz}
+      driver: {rate: 5Hz}

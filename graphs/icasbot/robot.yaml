@@ -1,0 +1,101 @@
+# ICaSbot, the six-cable suspended robot of Korayem et al., "A method for simultaneous control of
+# speed and torque of the motors of a cable suspended robot for tracking procedure" (Scientia
+# Iranica 2013, seeds/000). Included by the ICaSbot graphs; referenced from params as ${geometry},
+# ${platform}, ${motors}, ${pwm_tables}, ... Readings of what the paper leaves open follow
+# interpretation.md (axes, signs, units). Every top-level map below is bound strictly by the
+# blocks, so it holds only keys the blocks know.
+
+# ---------------------------------------------------------------------------------------------
+# ASSUMED GEOMETRY. The paper publishes no anchor or platform coordinates. These are servoflow's
+# ICaSbot-like stand-in (interpretation.md), identical to kinematics::make_icasbot_geometry():
+#   anchors in the plane Z = 0, in pairs at 90, 210, 330 deg +- 10 deg on a 0.60 m radius;
+#   platform points in pairs at c +- 50 deg (c = 90, 210, 330) on a 0.12 m radius;
+#   anchor c + s*10 deg is joined to platform point c + s*50 deg (s = -1, +1), in that order.
+# With Z pointing down (the paper's gravity vector, Eq. 1) the platform hangs at +z; the home pose
+# (0, 0, 0.85 m) is the start of the parabola, Eq. (20), where every cable is 0.9933 m long and
+# carries 1.962 N. Results that depend on the geometry (tensions, conditioning, drum speeds of
+# each cable) are results for THIS geometry, not the real robot's.
+# ---------------------------------------------------------------------------------------------
+geometry:
+  anchors:            # A_i, world frame, m (ASSUMED)
+    - [0.104188906600158, 0.590884651807325, 0.0]
+    - [-0.104188906600158, 0.590884651807325, 0.0]
+    - [-0.563815572471545, -0.205212085995401, 0.0]
+    - [-0.459626665871387, -0.385672565811924, 0.0]
+    - [0.459626665871387, -0.385672565811924, 0.0]
+    - [0.563815572471545, -0.205212085995401, 0.0]
+  platform_points:    # b_i, platform frame, m (ASSUMED)
+    - [0.091925333174277, 0.077134513162385, 0.0]
+    - [-0.091925333174277, 0.077134513162385, 0.0]
+    - [-0.112763114494309, 0.04104241719908, 0.0]
+    - [-0.020837781320032, -0.118176930361465, 0.0]
+    - [0.020837781320032, -0.118176930361465, 0.0]
+    - [0.112763114494309, 0.04104241719908, 0.0]
+  drum_radius: 0.015  # m: from tau = r m g with the paper's 0.0294 N*m at 200 g (Section 4.1)
+  z_axis: down        # interpretation.md: g = [0, 0, -mg, 0] on the left of Eq. (1) means Z points down
+  reference_pose: [0.0, 0.0, 0.85, 0.0, 0.0, 0.0]   # m, rad: drum angles are 0 here (home, start of Eq. 20)
+
+# Platform (end-effector) of Eq. (1). Not published: 1.0269 kg makes every cable carry 200 g at
+# home, the paper's reference load (r T = 0.0294 N*m); the inertia is an assumed small plate.
+platform:
+  mass: 1.0269        # kg (ASSUMED, interpretation.md)
+  inertia:            # kg*m^2, body frame about the centre of mass (ASSUMED)
+    - [0.0037, 0.0, 0.0]
+    - [0.0, 0.0037, 0.0]
+    - [0.0, 0.0, 0.0074]
+  gravity: 9.81       # m/s^2
+
+# The PWM map of Eq. (12), PWM[%] = d n^3 + e n^2 + f n + a tau + b, n = drum speed magnitude in rpm,
+# tau in N*m; one row [d, e, f, a, b] per motor (1-6) and direction, the paper's numbers as printed.
+# Table 2 (transient: the first 0.2 s after a start from rest) is quadratic (d = 0).
+pwm_tables:
+  transient: &table2
+    up:
+      - [0, 0.00327, 0.27908, 108.55, 8.59]   # motor 1
+      - [0, 0.00344, 0.30371, 108.81, 8.13]   # motor 2
+      - [0, 0.00357, 0.27498, 113.21, 8.16]   # motor 3
+      - [0, 0.00384, 0.28683, 101.55, 8.38]   # motor 4
+      - [0, 0.00278, 0.32256, 111.13, 8.08]   # motor 5
+      - [0, 0.00412, 0.22306, 125.65, 7.78]   # motor 6
+    down:
+      - [0, 0.00313, 0.23742, -49.74, 9.17]   # motor 1
+      - [0, 0.0045, 0.16908, -41.45, 10.07]   # motor 2
+      - [0, 0.00387, 0.21694, -56.99, 9.8]   # motor 3
+      - [0, 0.00439, 0.23088, -47.15, 9.17]   # motor 4
+      - [0, 0.00349, 0.25659, -43.78, 9.53]   # motor 5
+      - [0, 0.00366, 0.21438, -43.52, 8.7]   # motor 6
+  steady_state: &table3
+    up:
+      - [0.00011, -0.00884, 0.41651, 103.62, 6.9]   # motor 1
+      - [0.00013, -0.00978, 0.41734, 116.58, 6.75]   # motor 2
+      - [0.00029, -0.01975, 0.73202, 103.62, 9.63]   # motor 3
+      - [0.00011, -0.00777, 0.36483, 110.1, 6.72]   # motor 4
+      - [0.00014, -0.01197, 0.48955, 129.53, 5.63]   # motor 5
+      - [0.00012, -0.00978, 0.42073, 108.8, 6]   # motor 6
+    down:
+      - [0.00011, -0.009, 0.38213, -64.76, 7.87]   # motor 1
+      - [0.00008, -0.00619, 0.28112, -51.81, 8.34]   # motor 2
+      - [0.00006, -0.00509, 0.28136, -64.76, 8.04]   # motor 3
+      - [0.00008, -0.00582, 0.30402, -83.16, 8.55]   # motor 4
+      - [0.00011, -0.00902, 0.37596, -51.81, 7.66]   # motor 5
+      - [0.00006, -0.0042, 0.24346, -57, 7.47]   # motor 6
+
+# The simulated drum motors (plant.cable_robot, components/motor/drum_motor.hpp): consistent with
+# the tables by construction (their steady state inverts Table 3; Table 2's intercept a tau + b is
+# the breakaway duty from rest). Table 1 (Buhler 1.61.070.304, 12 V, 150 rpm, 1:175) gives no
+# electrical parameters, so none are modelled.
+motors:
+  steady_state: *table3
+  start_up: *table2
+  inertia: 3.0e-3     # kg*m^2 at the drum (ASSUMED: fitted so a start from rest resembles Table 2;
+                      # mechanical time constant 0.05-0.08 s)
+
+# Encoders: 600 lines read in quadrature by the paper's PCB, 2400 counts per drum revolution
+# (Section 3.3; the encoder sits on the 3 cm shaft, i.e. counts the drum's angle).
+encoders:
+  counts_per_rev: 2400
+
+# Load cells, one per cable (Section 3.1). Noise not published: 0.02 N (2 g) std is ASSUMED.
+load_cells:
+  noise_std: 0.02     # N
+  seed: 7
