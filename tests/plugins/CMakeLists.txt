@@ -4,12 +4,13 @@
 # hear each other.
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_plugins ${sources})
-target_link_libraries(test_plugins PRIVATE servoflow::runtime GTest::gtest GTest::gtest_main)
+# The ICaSbot graph test computes the continuous reference from the components (trajectory, kinematics).
+target_link_libraries(test_plugins PRIVATE servoflow::runtime servoflow::trajectory servoflow::kinematics GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_plugins PRIVATE
   SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/recordings")
 # The graphs load these plugins at run time from the build's plugin folder.
-foreach(family control driver dynamics estimator plant trajectory)
+foreach(family control driver dynamics estimator kinematics plant pwm_map trajectory)
   add_dependencies(test_plugins servoflow_plugin_${family})
 endforeach()
 gtest_discover_tests(test_plugins PROPERTIES LABELS plugins DISCOVERY_TIMEOUT 60)
