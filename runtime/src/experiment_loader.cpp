@@ -26,12 +26,15 @@ const char* metric_kind_name(MetricKind kind) {
     case MetricKind::max: return "max";
     case MetricKind::mean: return "mean";
     case MetricKind::any_abs_at_least: return "any_abs_at_least";
+    case MetricKind::max_norm_error: return "max_norm_error";
+    case MetricKind::rms_norm_error: return "rms_norm_error";
   }
   return "?";
 }
 
 bool is_error_metric(MetricKind kind) {
-  return kind == MetricKind::max_abs_error || kind == MetricKind::rms_error || kind == MetricKind::mean_abs_error;
+  return kind == MetricKind::max_abs_error || kind == MetricKind::rms_error || kind == MetricKind::mean_abs_error ||
+         kind == MetricKind::max_norm_error || kind == MetricKind::rms_norm_error;
 }
 
 const char* plot_kind_name(PlotKind kind) {
@@ -59,9 +62,10 @@ namespace {
 const std::vector<std::string> kTopKeys = {"experiment", "description", "graph", "variants", "sets", "runs", "metrics", "plots"};
 const std::vector<std::string> kRunKeys = {"name", "description", "variants", "sets", "paper"};
 const std::vector<std::string> kMetricKinds = {"max_abs_error", "rms_error", "mean_abs_error", "max_abs",
-                                               "min", "max", "mean", "any_abs_at_least"};
+                                               "min", "max", "mean", "any_abs_at_least",
+                                               "max_norm_error", "rms_norm_error"};  // in MetricKind's order
 const std::vector<std::string> kMetricKeys = {"name", "kind", "topic", "field", "fields", "reference", "reference_field",
-                                              "reference_fields", "unit", "description", "threshold", "window"};
+                                              "reference_fields", "unit", "description", "threshold", "scale", "window"};
 const std::vector<std::string> kPlotKinds = {"time", "error", "xy"};
 const std::vector<std::string> kPlotKeys = {"name", "kind", "title", "topic", "field", "fields", "labels", "reference",
                                             "reference_field", "reference_fields", "reference_label", "x_field", "y_field", "runs",
@@ -223,7 +227,9 @@ class Parser {
     if (n["window"]) window(n["window"], ctx + "window", m.window);
     if (kind.empty() || !contains(kMetricKinds, kind)) return;
 
-    const std::vector<std::string> error_kinds = {"max_abs_error", "rms_error", "mean_abs_error"};
+    if (n["scale"]) number(n["scale"], ctx + "scale", m.scale);
+    const std::vector<std::string> error_kinds = {"max_abs_error", "rms_error", "mean_abs_error", "max_norm_error",
+                                                  "rms_norm_error"};
     for (const char* k : {"reference", "reference_field", "reference_fields"}) only_for(n, ctx, k, kind, error_kinds);
     only_for(n, ctx, "threshold", kind, {"any_abs_at_least"});
     if (is_error_metric(m.kind)) {

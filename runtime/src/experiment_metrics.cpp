@@ -45,8 +45,10 @@ struct Accumulator {
     const double N = static_cast<double>(n);
     switch (kind) {
       case MetricKind::max_abs_error:
+      case MetricKind::max_norm_error:
       case MetricKind::max_abs: return max_abs;
-      case MetricKind::rms_error: return std::sqrt(sum_sq / N);
+      case MetricKind::rms_error:
+      case MetricKind::rms_norm_error: return std::sqrt(sum_sq / N);
       case MetricKind::mean_abs_error: return sum_abs / N;
       case MetricKind::mean: return sum / N;
       case MetricKind::min: return lo;
@@ -84,6 +86,9 @@ std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std:
     const TopicRecording* t = topic(m.topic);
     const TopicRecording* r = is_error_metric(m.kind) ? topic(m.reference) : nullptr;
     Accumulator acc{m.kind, m.threshold};
+    const bool norm = m.kind == MetricKind::max_norm_error || m.kind == MetricKind::rms_norm_error;
+    std::vector<double> norm_sq;  // per joined sample: sum over fields of the squared error
+    std::vector<std::int64_t> norm_t;
     if (!t) {
       fail("topic", read_error[m.topic]);
     } else if (is_error_metric(m.kind) && !r) {
@@ -107,14 +112,25 @@ std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std:
             break;
           }
           ErrorSeries e = tracking_error(*t, field, *r, rf);
+          if (norm) {  // every field is joined on the same reference samples
+            if (norm_sq.empty()) {
+              norm_sq.assign(e.error.size(), 0.0);
+              norm_t = e.t_ns;
+            }
+            for (std::size_t i = 0; i < e.error.size() && i < norm_sq.size(); ++i) norm_sq[i] += e.error[i] * e.error[i];
+            continue;
+          }
           for (std::size_t i = 0; i < e.t_ns.size(); ++i)
-            if (m.window.contains(e.t_ns[i])) acc.add(e.error[i]);
+            if (m.window.contains(e.t_ns[i])) acc.add(m.scale * e.error[i]);
         } else {
           const std::vector<double>& c = t->column(field);
           for (std::size_t i = 0; i < c.size(); ++i)
-            if (m.window.contains(t->t_ns[i])) acc.add(c[i]);
+            if (m.window.contains(t->t_ns[i])) acc.add(m.scale * c[i]);
         }
       }
+      if (v.ok && norm)
+        for (std::size_t i = 0; i < norm_sq.size(); ++i)
+          if (m.window.contains(norm_t[i])) acc.add(m.scale * std::sqrt(norm_sq[i]));
       if (v.ok && acc.n == 0)
         fail(m.window.from > -1e300 || m.window.to < 1e300 ? "window" : "topic",
              is_error_metric(m.kind) ? "no sample of " + m.reference + " has a sample of " + m.topic +

@@ -10,7 +10,7 @@ target_compile_definitions(test_tools PRIVATE
   SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
   SERVOFLOW_BINARY="$<TARGET_FILE:servoflow>")
 add_dependencies(test_tools servoflow)
-foreach(family control driver dynamics estimator plant trajectory)
+foreach(family control driver dynamics estimator kinematics plant pwm_map trajectory)
   add_dependencies(test_tools servoflow_plugin_${family})
 endforeach()
 gtest_discover_tests(test_tools PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)

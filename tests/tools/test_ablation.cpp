@@ -115,3 +115,49 @@ TEST(Ablation, HybridBeatsTheAblationsAndOnlyTheUnfilteredSampledRunSaturates) {
 }
 
 }  // namespace
+
+namespace {
+
+// graphs/icasbot/comparison.yaml (8 runs, DDS domains 112-113): the proposed Eq. (19) controller
+// tracks the parabola within the paper's 1 cm and more than halves the traditional PID's error,
+// its mean drum-speed error is below the paper's 0.7 rad/s, no cable goes slack, and the summary's
+// distance-to-path metric equals the one computed here from the recorded CSVs.
+TEST(IcasbotComparison, ProposedControllerHalvesTheTraditionalError) {
+  const fs::path out = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / "icasbot";
+  fs::remove_all(out);
+  Child c({"experiment", SERVOFLOW_SOURCE_DIR "/graphs/icasbot/comparison.yaml", "--out", out.string(), "--jobs", "2",
+           "--domain", "112"});
+  ASSERT_EQ(c.wait(), 0) << c.err();
+  auto s = read_summary(out / "summary.csv");
+  for (const char* step : {"", "_200ms"}) {
+    const std::string eq19 = std::string("eq19") + step, trad = std::string("traditional") + step;
+    ASSERT_EQ(s[eq19]["status"], "ok");
+    const double e = std::stod(s[eq19]["max_err"]), t = std::stod(s[trad]["max_err"]);
+    EXPECT_LE(e, 1.0) << eq19 << ": the paper's proposed method reaches about 1 cm";
+    EXPECT_LT(e, 0.5 * t) << "a reduction of more than 50 %";
+    EXPECT_LT(std::stod(s[eq19]["mean_speed_err"]), 0.7) << eq19;
+  }
+  for (const auto& [run, m] : s) EXPECT_GT(std::stod(m.at("min_tension")), 0.0) << run << ": a cable went slack";
+
+  // Second method: the distance to the desired point at the reference's samples, from the CSVs.
+  const fs::path run = out / "runs" / "eq19";
+  Csv ref = read_csv(run / "icasbot.reference_pose.csv"), pose = read_csv(run / "icasbot.plant_pose.csv");
+  std::map<long long, std::size_t> row_at;  // ns -> plant row (the plant samples every ms)
+  for (std::size_t i = 0; i < pose.rows.size(); ++i) row_at[std::llround(pose.rows[i][0] * 1e9)] = i;
+  double worst = 0;
+  const int px = ref.column("pose.0");
+  ASSERT_GE(px, 0);
+  for (const auto& r : ref.rows) {
+    if (r[0] > 5.68 + 1e-9) continue;
+    auto it = row_at.find(std::llround(r[0] * 1e9));
+    ASSERT_NE(it, row_at.end()) << "no plant sample at t = " << r[0];
+    const auto& p = pose.rows[it->second];
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += (r[px + k] - p[px + k]) * (r[px + k] - p[px + k]);
+    worst = std::max(worst, 100.0 * std::sqrt(d2));
+  }
+  EXPECT_NEAR(std::stod(s["eq19"]["max_err"]), worst, 1e-3 * worst);
+  EXPECT_TRUE(fs::exists(out / "fig14_xz_path.png"));
+}
+
+}  // namespace

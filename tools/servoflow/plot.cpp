@@ -86,6 +86,18 @@ void build_series(const PlotSpec& spec, const std::vector<RunRecording>& runs, F
       path(cache.get(run.dir, spec.topic), s);
       fig.series.push_back(std::move(s));
     }
+    // Equal scales show a path's true shape, but a path 25 times taller than wide (the ICaSbot
+    // parabola: 5 cm across, 25 cm down) would be a sliver: then each axis gets its own scale.
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const auto& s : fig.series)
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        x0 = std::min(x0, s.x[i]);
+        x1 = std::max(x1, s.x[i]);
+        y0 = std::min(y0, s.y[i]);
+        y1 = std::max(y1, s.y[i]);
+      }
+    const double wx = x1 - x0, wy = y1 - y0;
+    if (wx > 0 && wy > 0 && std::max(wx / wy, wy / wx) > 3.0) fig.equal_axes = false;
     return;
   }
 

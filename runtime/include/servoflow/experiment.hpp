@@ -49,7 +49,10 @@ enum class MetricKind {
   min,              // smallest value
   max,              // largest value
   mean,             // mean value, all fields pooled
-  any_abs_at_least  // 1 if some |value| >= threshold, else 0
+  any_abs_at_least,  // 1 if some |value| >= threshold, else 0
+  max_norm_error,    // max over samples of the Euclidean norm of the error vector over the fields
+                     // (e.g. the distance to the path from pose.0 and pose.2)
+  rms_norm_error     // sqrt(mean over samples of that norm squared)
 };
 const char* metric_kind_name(MetricKind kind);
 bool is_error_metric(MetricKind kind);
@@ -64,6 +67,7 @@ struct MetricSpec {
   std::string unit;                           // shown in the summary header
   std::string description;
   double threshold = 0;                       // any_abs_at_least
+  double scale = 1;                           // every value is multiplied by it (e.g. 100: m -> cm)
   TimeWindow window;
   ExperimentWhere where;                      // of the metric's entry
   std::map<std::string, ExperimentWhere> key_where;  // of each key's value
