@@ -278,6 +278,11 @@ bool Executor::start_barrier(std::string& error) {
     bool matched = true;
     std::string waiting;
     for (const auto& t : topics_) {
+      if (t->reader && t->reader->matched_writers() > 1) {
+        error = "lockstep start: " + t->name + " has more than one writer on this DDS domain (a second run of this "
+                "graph?); give each run its own --domain";
+        return false;
+      }
       if (t->reader && t->reader->matched_writers() < 1) {
         matched = false;
         waiting = "the writer of " + t->name;
@@ -343,7 +348,18 @@ bool Executor::fetch(InputBinding& in, const LocalNode& reader, std::int64_t t, 
               w.spec->name + "' (process '" + w.process + "'); last received " + std::to_string(topic->slot->seq);
       return false;
     }
+    if (topic->reader->matched_writers() > 1) {
+      error = "lockstep: " + topic->name + " has more than one writer on this DDS domain (a second run of this "
+              "graph?); give each run its own --domain";
+      return false;
+    }
     topic->reader->wait(std::chrono::milliseconds(100));
+  }
+  if (want > 0 && topic->slot->seq != want) {
+    error = "lockstep: expected sample " + std::to_string(want) + " of " + topic->name + " from node '" + w.spec->name +
+            "', received " + std::to_string(topic->slot->seq) + " (a second writer on this DDS domain? give each run "
+            "its own --domain)";
+    return false;
   }
   return true;
 }

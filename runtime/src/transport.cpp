@@ -169,6 +169,8 @@ template <class T> class TypedWriter : public TopicWriter, public fdds::DataWrit
   typename WireOf<T>::type wire_;
 };
 
+constexpr std::size_t kMaxQueued = 200000;
+
 // Samples are taken in the middleware's thread and queued, so a slow consumer never blocks a
 // writer in another process; the executor drains the queue on its own thread.
 template <class T> class TypedReader : public TopicReader, public fdds::DataReaderListener {
@@ -198,7 +200,9 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
       from_wire(wire, s.slot.value);
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back(std::move(s));
-      if (keep_last_ && queue_.size() > std::max<std::size_t>(depth_, 1)) queue_.pop_front();
+      // keep-all is bounded too: a consumer this far behind has lost (its sequence check says so).
+      const std::size_t cap = keep_last_ ? std::max<std::size_t>(depth_, 1) : kMaxQueued;
+      if (queue_.size() > cap) queue_.pop_front();
       cv_.notify_all();
     }
   }
