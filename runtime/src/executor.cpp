@@ -394,6 +394,10 @@ void Executor::safe_stop(std::int64_t t) {
     it->activated = false;
   }
   if (recorder_) recorder_->close();
+  // Other processes (lockstep peers, recorders) get the last samples before this participant goes.
+  for (auto& t : topics_)
+    if (t->writer && !t->writer->flush(std::chrono::milliseconds(2000)))
+      spdlog::warn("{}: not every reader acknowledged the last samples within 2 s", t->name);
 }
 
 RunReport Executor::run() {

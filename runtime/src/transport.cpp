@@ -156,6 +156,13 @@ template <class T> class TypedWriter : public TopicWriter, public fdds::DataWrit
     to_wire(s.value, wire_);
     writer_->write(&wire_);
   }
+  bool flush(std::chrono::milliseconds timeout) override {
+    if (matched_.load(std::memory_order_relaxed) == 0) return true;
+    auto ms = timeout.count();
+    return writer_->wait_for_acknowledgments(
+               eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000))) ==
+           ReturnCode_t::RETCODE_OK;
+  }
   int matched_readers() const override {
     fdds::PublicationMatchedStatus st;
     writer_->get_publication_matched_status(st);

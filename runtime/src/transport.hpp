@@ -21,6 +21,9 @@ class TopicWriter {
   // may wait up to the QoS blocking time when a reader's history is full).
   virtual void write(const SlotBase& slot) = 0;
   virtual int matched_readers() const = 0;
+  // Waits until every reliable reader has acknowledged what was written (false on timeout): a
+  // process that exits right after its last write would otherwise take that sample with it.
+  virtual bool flush(std::chrono::milliseconds timeout) = 0;
 };
 
 // What arrived with a sample besides its value (for monitoring tools).
