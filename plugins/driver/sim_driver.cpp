@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "motor/drive_limits.hpp"
+#include "serial_board_driver.hpp"
 #include "servoflow/plugin.hpp"
 
 namespace servoflow {
@@ -74,4 +75,6 @@ class SimDriver : public Block {
 }  // namespace servoflow
 
 SERVOFLOW_PLUGIN("driver", SERVOFLOW_BLOCK("driver.sim", servoflow::SimDriver,
-                                           "simulated amplifier: limits, dead band, slew; publishes what it applied"))
+                                           "simulated amplifier: limits, dead band, slew; publishes what it applied"),
+                 SERVOFLOW_BLOCK("driver.serial_board", servoflow::SerialBoardDriver,
+                                 "PWM duty to a motor-controller board over a serial line; limits, feedback timeout, board watchdog"))

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "estimation/encoder.hpp"
+#include "serial_board_estimator.hpp"
 #include "servoflow/plugin.hpp"
 
 namespace servoflow {
@@ -76,4 +77,6 @@ class EncoderEstimatorBlock : public Block {
 }  // namespace servoflow
 
 SERVOFLOW_PLUGIN("estimator", SERVOFLOW_BLOCK("estimator.encoder", servoflow::EncoderEstimatorBlock,
-                                              "encoder counts to angle, filtered speed and acceleration"))
+                                              "encoder counts to angle, filtered speed and acceleration"),
+                 SERVOFLOW_BLOCK("estimator.serial_board", servoflow::SerialBoardEstimator,
+                                 "encoder counts and load cells from a motor-controller board; angle, speed like estimator.encoder"))
