@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "constant_command_block.hpp"
 #include "control/pid.hpp"
 #include "hybrid_block.hpp"
 #include "servoflow/plugin.hpp"
@@ -117,4 +118,6 @@ class PidBlock : public Block {
 SERVOFLOW_PLUGIN("control", SERVOFLOW_BLOCK("control.pid", servoflow::PidBlock,
                                             "PID per channel: limits, anti-windup, D on measurement/error/rates, feedforward"),
                  SERVOFLOW_BLOCK("control.hybrid", servoflow::HybridBlock,
-                                 "hybrid computed-torque state-space control of third-order motors, with the paper's ablations"))
+                                 "hybrid computed-torque state-space control of third-order motors, with the paper's ablations"),
+                 SERVOFLOW_BLOCK("control.constant", servoflow::ConstantCommandBlock,
+                                 "open-loop command on a time window (jog, step test)"))
