@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "board_emu.hpp"
 #include "servoflow/runner.hpp"
 
 namespace {
@@ -76,6 +77,9 @@ int main(int argc, char** argv) {
   graph_cmd->add_flag("--dot", dot_flag, "Graphviz output (the default and only format)");
   graph_cmd->add_option("--out,-o", dot_out, "write to this file instead of stdout");
 
+  servoflow::tools::BoardEmuOptions emu;
+  auto* emu_cmd = servoflow::tools::add_board_emu_command(app, emu);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -98,6 +102,7 @@ int main(int argc, char** argv) {
     return r.exit_code;
   }
   if (*check_cmd) return servoflow::check_graph(check);
+  if (*emu_cmd) return servoflow::tools::run_board_emu(emu);
   if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   return servoflow::kExitUsage;

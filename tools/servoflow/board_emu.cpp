@@ -1,0 +1,415 @@
+// `servoflow board-emu`: the board protocol's reference firmware (components/board) on a
+// pseudo-terminal, driving simulated motors (components/motor) in real time.
+//
+// Timing model, per direction: a frame occupies the line for size x 10 / baud s (8N1), frames
+// queue behind each other, then --latency-ms is added; the board side's FEEDBACK backlog is
+// capped at 50 ms (older frames are dropped and flagged, as a UART FIFO overflows). Physics is
+// integrated lazily up to each event (command applied, watchdog, sample), so the duty is held
+// exactly piecewise-constant between the instants the board changes it.
+// stdout: the slave path, one line, flushed. stderr: events and, at exit or on SIGUSR1, a
+// `stats:` line of key=value counters.
+
+#include "board_emu.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdarg>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <deque>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "board/board_firmware.hpp"
+#include "board/frame_parser.hpp"
+#include "board/serial_port.hpp"
+#include "estimation/encoder.hpp"
+#include "motor/dc_motor.hpp"
+#include "motor/drum_motor.hpp"
+#include "servoflow/runner.hpp"
+
+namespace servoflow::tools {
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+volatile sig_atomic_t g_report = 0;
+extern "C" void on_stop(int) { g_stop = 1; }
+extern "C" void on_report(int) { g_report = 1; }
+
+std::int64_t mono_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+// One simulated actuator behind an output of the board.
+class Channel {
+ public:
+  virtual ~Channel() = default;
+  virtual void advance(double duty, double dt) = 0;  // duty fraction held over dt seconds
+  virtual double angle() const = 0;                  // encoder shaft, rad
+  virtual double load() const = 0;                   // what the load cell measures (N or N m)
+};
+
+// A geared DC motor (the two-link paper's, = graphs/examples/motor.yaml m1) fed duty x supply.
+class DcMotorChannel : public Channel {
+ public:
+  DcMotorChannel(double supply, double load_torque) : motor_(motor::DcMotorParams{}), supply_(supply), load_(load_torque) {}
+  void advance(double duty, double dt) override {
+    const int n = std::max(1, static_cast<int>(std::ceil(dt / 1e-4 - 1e-9)));
+    const double h = dt / n;
+    for (int i = 0; i < n; ++i) x_ = motor_.step(x_, duty * supply_, load_, h);
+  }
+  double angle() const override { return motor_.load_angle(x_); }
+  double load() const override { return motor_.motor_torque(x_) / motor_.params().gear_ratio; }  // output-shaft torque
+
+ private:
+  motor::DcMotor motor_;
+  motor::DcMotorState x_;
+  double supply_, load_;
+};
+
+// An ICaSbot drum motor (Tables 2 and 3) lifting a hanging mass on its cable.
+class DrumChannel : public Channel {
+ public:
+  DrumChannel(int index, double mass, double radius)
+      : drum_(motor::icasbot_drum_motor_params(index % 6)), mass_(mass), radius_(radius) {}
+  void advance(double duty, double dt) override {
+    drum_.step(duty, mass_ * kG * radius_, dt, mass_ * radius_ * radius_);
+  }
+  double angle() const override { return drum_.state().angle; }
+  double load() const override { return mass_ * (kG + radius_ * drum_.state().acceleration); }  // cable tension
+
+ private:
+  static constexpr double kG = 9.81;
+  motor::DrumMotor drum_;
+  double mass_, radius_;
+};
+
+struct Pending {
+  std::uint64_t due_us;
+  std::size_t size;
+  std::uint8_t bytes[board::kMaxFrameSize];
+};
+
+class Emulator {
+ public:
+  explicit Emulator(const BoardEmuOptions& o) : o_(o), rng_(o.seed), fw_(capabilities(o)), encoder_({o.counts_per_rev, false}) {
+    for (int i = 0; i < o.motors; ++i) {
+      if (o.model == "drum")
+        channels_.push_back(std::make_unique<DrumChannel>(i, o.mass, o.drum_radius));
+      else
+        channels_.push_back(std::make_unique<DcMotorChannel>(o.supply_voltage, o.load_torque));
+    }
+  }
+
+  int run() {
+    master_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) {
+      std::fprintf(stderr, "board-emu: cannot create a pseudo-terminal: %s\n", std::strerror(errno));
+      return kExitError;
+    }
+    const std::string path = ptsname(master_);
+    // Holding the slave open keeps the pty alive between host sessions (a reader that closes or is
+    // killed must not make the board vanish) and lets us put it in raw mode before anyone opens it.
+    slave_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (slave_ < 0 || !board::SerialPort::make_raw(slave_, o_.baud)) {
+      std::fprintf(stderr, "board-emu: cannot set up %s: %s\n", path.c_str(), std::strerror(errno));
+      return kExitError;
+    }
+    std::printf("%s\n", path.c_str());
+    std::fflush(stdout);
+    log("board-emu: %d %s motor(s), %d load cell(s) on %s at %d baud; drop %g, corrupt %g, latency %g ms, seed %llu",
+        o_.motors, o_.model.c_str(), fw_.capabilities().load_cells, path.c_str(), o_.baud, o_.drop, o_.corrupt,
+        o_.latency_ms, static_cast<unsigned long long>(o_.seed));
+
+    start_ns_ = mono_ns();
+    const std::uint64_t stall_at = o_.stall_after >= 0 ? static_cast<std::uint64_t>(o_.stall_after * 1e6) : UINT64_MAX;
+    const std::uint64_t gone_at = o_.disconnect_after >= 0 ? static_cast<std::uint64_t>(o_.disconnect_after * 1e6) : UINT64_MAX;
+    bool stall_logged = false;
+    while (!g_stop) {
+      std::uint64_t now = now_us();
+      if (now >= gone_at) {
+        log("board-emu: t=%.6f s: disconnecting (--disconnect-after %g s)", now * 1e-6, o_.disconnect_after);
+        break;
+      }
+      const bool stalled = now >= stall_at;
+      if (stalled && !stall_logged) {
+        log("board-emu: t=%.6f s: stalled (--stall-after %g s): no more output, input ignored", now * 1e-6, o_.stall_after);
+        stall_logged = true;
+      }
+      if (g_report) {
+        g_report = 0;
+        report("stats");
+      }
+      read_host(now, stalled);
+      if (!stalled) {
+        deliver_due(now);
+        advance_to(now);
+        fw_.update(now);
+        if (fw_.feedback_due(now)) fw_.send_feedback(sample(), now);
+        collect_output(now);
+        events();
+      }
+      write_due(now);
+
+      std::uint64_t wake = now + 10000;
+      if (!stalled) wake = std::min(wake, fw_.next_deadline_us());
+      if (!h2b_.empty()) wake = std::min(wake, h2b_.front().due_us);
+      if (!b2h_.empty()) wake = std::min(wake, b2h_.front().due_us);
+      wake = std::min({wake, stall_at, gone_at});
+      now = now_us();
+      const std::uint64_t wait = wake > now ? wake - now : 0;
+      timespec ts{static_cast<time_t>(wait / 1000000), static_cast<long>(wait % 1000000) * 1000};
+      pollfd p{master_, POLLIN, 0};
+      ppoll(&p, 1, &ts, nullptr);
+    }
+    report("exit");
+    ::close(slave_);
+    ::close(master_);
+    return kExitOk;
+  }
+
+ private:
+  static board::BoardCapabilities capabilities(const BoardEmuOptions& o) {
+    board::BoardCapabilities c;
+    c.channels = o.motors;
+    c.load_cells = o.load_cells < 0 ? o.motors : o.load_cells;
+    c.baud = o.baud;
+    c.max_watchdog_ms = o.watchdog_ms;
+    c.max_feedback_hz = o.feedback_hz;
+    c.firmware_id = 0x00E10001;  // "emulator, protocol 1"
+    return c;
+  }
+
+  __attribute__((format(printf, 2, 3))) void log(const char* format, ...) {
+    if (o_.quiet) return;
+    va_list args;
+    va_start(args, format);
+    std::vfprintf(stderr, format, args);
+    va_end(args);
+    std::fputc('\n', stderr);
+  }
+
+  std::uint64_t now_us() const { return static_cast<std::uint64_t>((mono_ns() - start_ns_) / 1000); }
+  double uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+
+  // Drop or damage a frame on the wire; false = dropped.
+  bool impair(std::uint8_t* bytes, std::size_t size, std::uint64_t& dropped, std::uint64_t& corrupted) {
+    if (o_.drop > 0 && uniform() < o_.drop) {
+      ++dropped;
+      return false;
+    }
+    if (o_.corrupt > 0 && uniform() < o_.corrupt) {
+      const std::size_t at = static_cast<std::size_t>(rng_() % size);
+      bytes[at] ^= static_cast<std::uint8_t>(1 + rng_() % 255);
+      ++corrupted;
+    }
+    return true;
+  }
+
+  // Host -> board: frame the host's bytes (the pty itself is lossless), impair them, and queue
+  // their arrival at the board after the line time and latency.
+  void read_host(std::uint64_t now, bool stalled) {
+    std::uint8_t buf[4096];
+    while (true) {
+      const ssize_t n = ::read(master_, buf, sizeof buf);
+      if (n <= 0) break;  // EAGAIN; EIO cannot happen while we hold the slave
+      if (stalled) continue;
+      wire_.feed(buf, static_cast<std::size_t>(n), [&](const board::FrameView& f) {
+        Pending p;
+        p.size = f.size + board::kFrameOverhead;
+        std::memcpy(p.bytes, f.payload - board::kHeaderSize, p.size);
+        ++h2b_frames_;
+        if (!impair(p.bytes, p.size, h2b_dropped_, h2b_corrupted_)) return;
+        h2b_free_us_ = std::max<double>(h2b_free_us_, static_cast<double>(now)) + board::wire_time_us(p.size, o_.baud);
+        p.due_us = static_cast<std::uint64_t>(h2b_free_us_ + 1000.0 * o_.latency_ms);
+        h2b_.push_back(p);
+      });
+    }
+  }
+
+  void deliver_due(std::uint64_t now) {
+    while (!h2b_.empty() && h2b_.front().due_us <= now) {
+      const Pending& p = h2b_.front();
+      advance_to(p.due_us);
+      fw_.receive(p.bytes, p.size, p.due_us);
+      for (int i = 0; i < o_.motors; ++i) max_duty_ = std::max(max_duty_, std::abs(static_cast<int>(fw_.outputs()[static_cast<std::size_t>(i)])));
+      if (fw_.feedback_due(p.due_us)) fw_.send_feedback(sample(), p.due_us);  // sync mode
+      collect_output(now);
+      h2b_.pop_front();
+    }
+  }
+
+  void advance_to(std::uint64_t t_us) {
+    if (t_us <= physics_us_) return;
+    const double dt = (t_us - physics_us_) * 1e-6;
+    for (std::size_t i = 0; i < channels_.size(); ++i) channels_[i]->advance(board::duty_from_wire(fw_.outputs()[i]), dt);
+    physics_us_ = t_us;
+  }
+
+  board::SensorSample sample() {
+    board::SensorSample s;
+    for (std::size_t i = 0; i < channels_.size(); ++i)
+      s.encoder[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(encoder_.quantise(channels_[i]->angle())));
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (int j = 0; j < fw_.capabilities().load_cells; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      const double value = k < channels_.size() ? channels_[k]->load() : 0.0;
+      const double counts = o_.lc_offset + value / o_.lc_scale + (o_.lc_noise > 0 ? o_.lc_noise * noise(rng_) : 0.0);
+      s.load_cell[k] = static_cast<std::int32_t>(std::clamp(std::round(counts), -8388608.0, 8388607.0));  // 24-bit ADC
+    }
+    return s;
+  }
+
+  // Board -> host: impair and queue behind the line.
+  void collect_output(std::uint64_t now) {
+    Pending p;
+    while (fw_.pop_frame(p.bytes, sizeof p.bytes, p.size)) {
+      ++b2h_frames_;
+      const double start = std::max<double>(b2h_free_us_, static_cast<double>(now));
+      if (start - static_cast<double>(now) > 50000.0) {  // the line is 50 ms behind: the FIFO overflows
+        fw_.note_tx_dropped();
+        ++line_overflow_;
+        continue;
+      }
+      if (!impair(p.bytes, p.size, b2h_dropped_, b2h_corrupted_)) continue;
+      b2h_free_us_ = start + board::wire_time_us(p.size, o_.baud);
+      p.due_us = static_cast<std::uint64_t>(b2h_free_us_ + 1000.0 * o_.latency_ms);
+      b2h_.push_back(p);
+    }
+  }
+
+  void write_due(std::uint64_t now) {
+    while (!b2h_.empty() && b2h_.front().due_us <= now) {
+      const Pending& p = b2h_.front();
+      const ssize_t n = ::write(master_, p.bytes, p.size);
+      if (n < 0 || static_cast<std::size_t>(n) < p.size) ++pty_full_;  // nobody reads: the bytes fall on the floor
+      b2h_.pop_front();
+    }
+  }
+
+  void events() {
+    board::FirmwareEvent e;
+    while (fw_.pop_event(e)) {
+      log("board-emu: t=%.6f s: %s: %s", e.time_us * 1e-6, board::event_kind_name(e.kind), e.text.data());
+      if (e.kind == board::FirmwareEvent::Kind::watchdog_tripped) ++trips_logged_;
+    }
+  }
+
+  void report(const char* what) {
+    const board::ParserStats& r = fw_.rx_stats();
+    const board::HeartbeatMsg h = fw_.counters(now_us());
+    std::fprintf(stderr,
+                 "board-emu: %s: time_s=%.3f h2b_frames=%llu h2b_dropped=%llu h2b_corrupted=%llu rx_frames=%llu "
+                 "rx_crc_errors=%llu rx_header_errors=%llu rx_discarded=%llu b2h_frames=%llu b2h_dropped=%llu "
+                 "b2h_corrupted=%llu line_overflow=%llu pty_full=%llu watchdog_trips=%u commands_rejected=%u "
+                 "max_duty=%d\n",
+                 what, now_us() * 1e-6, ull(h2b_frames_), ull(h2b_dropped_), ull(h2b_corrupted_), ull(r.frames),
+                 ull(r.crc_errors), ull(r.header_errors + r.oversize), ull(r.discarded_bytes), ull(b2h_frames_),
+                 ull(b2h_dropped_), ull(b2h_corrupted_), ull(line_overflow_), ull(pty_full_), h.watchdog_trips,
+                 h.commands_rejected, max_duty_);
+    std::fflush(stderr);
+  }
+  static unsigned long long ull(std::uint64_t v) { return static_cast<unsigned long long>(v); }
+
+  const BoardEmuOptions& o_;
+  std::mt19937_64 rng_;
+  board::BoardFirmware fw_;
+  estimation::Encoder encoder_;
+  std::vector<std::unique_ptr<Channel>> channels_;
+  board::FrameParser wire_;
+  std::deque<Pending> h2b_, b2h_;
+  double h2b_free_us_ = 0, b2h_free_us_ = 0;
+  std::uint64_t physics_us_ = 0;
+  std::int64_t start_ns_ = 0;
+  int master_ = -1, slave_ = -1;
+  std::uint64_t h2b_frames_ = 0, h2b_dropped_ = 0, h2b_corrupted_ = 0;
+  std::uint64_t b2h_frames_ = 0, b2h_dropped_ = 0, b2h_corrupted_ = 0;
+  std::uint64_t line_overflow_ = 0, pty_full_ = 0, trips_logged_ = 0;
+  int max_duty_ = 0;  // largest |duty| any output was set to (wire units)
+};
+
+}  // namespace
+
+CLI::App* add_board_emu_command(CLI::App& app, BoardEmuOptions& o) {
+  auto* c = app.add_subcommand("board-emu",
+                               "emulate a motor-controller board on a pseudo-terminal (prints its path on stdout)");
+  c->footer(
+      "The board speaks docs/board-protocol.md and simulates its motors in real time. Its first stdout line is the "
+      "device to use:\n"
+      "  servoflow board-emu --counts-per-rev 4096 > emu.out &   # then: dev=$(head -1 emu.out)\n"
+      "  servoflow run graphs/examples/motor_pid.yaml --variant hw --mode realtime \\\n"
+      "      --set driver.device=$dev --set estimator.device=$dev\n"
+      "SIGUSR1 prints the counters (stats: key=value ...); SIGINT/SIGTERM end it.");
+  c->add_option("--motors", o.motors, "outputs with an encoder (and a load cell) each")->check(CLI::Range(1, 16));
+  c->add_option("--model", o.model, "dc_motor: the two-link paper's geared motor at duty x --supply-voltage; "
+                                    "drum: an ICaSbot drum motor (Tables 2, 3) lifting --mass")
+      ->check(CLI::IsMember({"dc_motor", "drum"}));
+  c->add_option("--baud", o.baud, "line rate: paces both directions (8N1) and bounds the FEEDBACK rate")
+      ->check([](const std::string& s) {
+        return board::SerialPort::baud_supported(std::atoi(s.c_str())) ? std::string() : "unsupported baud rate " + s;
+      });
+  c->add_option("--watchdog-ms", o.watchdog_ms, "longest watchdog timeout a CONFIG may set (longer ones are clamped)")
+      ->check(CLI::Range(1, 10000));
+  c->add_option("--feedback-hz", o.feedback_hz, "fastest FEEDBACK rate a CONFIG may set (faster ones are clamped)")
+      ->check(CLI::Range(1, 10000));
+  c->add_option("--drop", o.drop, "probability that a frame is lost, each direction")->check(CLI::Range(0.0, 1.0));
+  c->add_option("--corrupt", o.corrupt, "probability that a frame has one byte damaged, each direction")
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--latency-ms", o.latency_ms, "extra one-way delay, each direction")->check(CLI::Range(0.0, 10000.0));
+  c->add_option("--stall-after", o.stall_after, "seconds until the board hangs: no output, input ignored");
+  c->add_option("--disconnect-after", o.disconnect_after, "seconds until the board goes away (the pty closes)");
+  c->add_option("--seed", o.seed, "seed of the drop/corrupt/noise generator");
+  c->add_option("--load-cells", o.load_cells, "load cells (default: one per motor)")->check(CLI::Range(0, 16));
+  c->add_option("--counts-per-rev", o.counts_per_rev, "encoder counts per revolution of the output shaft")
+      ->check(CLI::Range(1, 1 << 30));
+  c->add_option("--supply-voltage", o.supply_voltage, "dc_motor: volts at full duty");
+  c->add_option("--load-torque", o.load_torque, "dc_motor: constant load torque at the output, N m");
+  c->add_option("--mass", o.mass, "drum: hanging mass per cable, kg");
+  c->add_option("--drum-radius", o.drum_radius, "drum: radius the cable winds on, m")->check(CLI::PositiveNumber);
+  c->add_option("--lc-scale", o.lc_scale, "true load-cell sensitivity, N (or N m) per count")->check(CLI::PositiveNumber);
+  c->add_option("--lc-offset", o.lc_offset, "true load-cell zero, counts");
+  c->add_option("--lc-noise", o.lc_noise, "load-cell noise, counts RMS")->check(CLI::NonNegativeNumber);
+  c->add_flag("--quiet", o.quiet, "no event log on stderr (the stats line is still printed)");
+  c->add_flag("--fifo", o.fifo, "run at SCHED_FIFO priority 70 (needs CAP_SYS_NICE): keeps the board's timing on a loaded host");
+  return c;
+}
+
+int run_board_emu(const BoardEmuOptions& o) {
+  if (o.load_cells > 16) return kExitUsage;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sa.sa_handler = on_report;
+  sigaction(SIGUSR1, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+  if (o.fifo) {
+    sched_param sp{};
+    sp.sched_priority = 70;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+      std::fprintf(stderr, "board-emu: SCHED_FIFO refused (%s); running at normal priority\n", std::strerror(errno));
+  }
+  try {
+    Emulator e(o);
+    return e.run();
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "board-emu: %s\n", ex.what());
+    return kExitError;
+  }
+}
+
+}  // namespace servoflow::tools
