@@ -1,6 +1,15 @@
 # One DC motor tracking a cosine position profile with a PID on the encoder estimate.
 #   trajectory -> pid -> driver -> plant -> estimator -> pid
 # The plant integrates at 10 kHz under a 1 kHz controller; every edge is a DDS topic.
+#
+# Variant hw: the same loop on a motor-controller board over a serial line
+# (docs/board-protocol.md): the plant is the real motor, driver.serial_board sends PWM duty and
+# estimator.serial_board reads the encoder. The PID then commands duty instead of volts: its
+# gains and limits are the sim's divided by the 24 V supply, so the law is the same. Both board
+# blocks name the device; set both (they share one connection):
+#   dev=/dev/ttyUSB0   # or the path `servoflow board-emu --counts-per-rev 4096` prints
+#   servoflow run graphs/examples/motor_pid.yaml --variant hw --mode realtime \
+#       --set driver.device=$dev --set estimator.device=$dev
 graph: motor_pid
 include: [motor.yaml]
 clock: {mode: lockstep, period: 1ms, duration: 10s}
@@ -41,3 +50,29 @@ nodes:
 processes:
   control: [trajectory, pid]
   rig: [driver, plant, estimator]
+
+variants:
+  hw:
+    description: the motor on a serial board (or servoflow board-emu); run in realtime mode
+    nodes:
+      pid:
+        params: {kp: 6.25, ki: 2.0833333333333335, kd: 0.125, output_min: -1.0, output_max: 1.0,
+                 output_unit: "1"}
+      driver:
+        plugin: driver.serial_board
+        params: {device: /dev/ttyUSB0, baud: 1000000, channels: 1, min: -1.0, max: 1.0,
+                 watchdog_timeout: 50ms, feedback_timeout: 100ms}
+        outputs: {applied: /motor/duty}
+      plant: null
+      estimator:
+        plugin: estimator.serial_board
+        params:
+          device: /dev/ttyUSB0
+          baud: 1000000
+          counts_per_rev: ${encoders.counts_per_rev}
+          velocity_filter_hz: 200
+          feedback_rate: 1kHz
+        inputs: null
+        outputs: {sensors: /motor/sensors, estimate: /motor/estimate}
+    processes:
+      rig: [driver, estimator]
