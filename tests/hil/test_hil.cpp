@@ -1,0 +1,336 @@
+// Hardware-in-the-loop: the hardware path end to end against `servoflow board-emu` on a real
+// pseudo-terminal. Each test starts its own emulator, reads its pty path from stdout, and runs
+// `servoflow run ... --variant hw --mode realtime` against it as a child process. Waits are on
+// pipes and process exits with deadlines; the only timing bound (the watchdog's) has a wide
+// margin and is measured on the emulator's clock.
+
+#include <gtest/gtest.h>
+
+#include <board/frame_parser.hpp>
+#include <board/protocol.hpp>
+#include <board/serial_port.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "../runtime/test_util.hpp"
+#include "process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using servoflow::test::Process;
+using servoflow::test::read_csv;
+using servoflow::test::slurp;
+
+const std::string kBin = SERVOFLOW_BINARY;
+const std::string kMotorPid = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/motor_pid.yaml";
+const std::string kJog = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/jog.yaml";
+
+fs::path out_dir(const std::string& name) {
+  fs::path d = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+struct Emulator {
+  explicit Emulator(std::vector<std::string> args) : proc([&] {
+    args.insert(args.begin(), {kBin, "board-emu", "--fifo"});
+    return args;
+  }()) {
+    if (!proc.wait_for_stdout_line(path, 10000)) path.clear();
+  }
+  // The `board-emu: <what>: k=v ...` line as a map (the last one printed).
+  std::map<std::string, double> stats(const std::string& what) const {
+    std::map<std::string, double> m;
+    const std::string tag = "board-emu: " + what + ": ";
+    const auto at = proc.err().rfind(tag);
+    if (at == std::string::npos) return m;
+    std::istringstream line(proc.err().substr(at + tag.size(), proc.err().find('\n', at) - at - tag.size()));
+    for (std::string kv; line >> kv;) {
+      const auto eq = kv.find('=');
+      if (eq != std::string::npos) m[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
+    }
+    return m;
+  }
+  Process proc;
+  std::string path;
+};
+
+std::vector<std::string> hw_run(const std::string& graph, const std::string& device, int domain, const std::string& record,
+                                double duration, std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {kBin,       "run",          graph,         "--variant",        "hw",
+                                "--mode",   "realtime",     "--duration",  std::to_string(duration),
+                                "--domain", std::to_string(domain),        "--no-progress", "--fifo",
+                                "--set",    "driver.device=" + device,     "--set", "estimator.device=" + device};
+  if (!record.empty()) a.insert(a.end(), {"--record", record});
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// A SIGKILLed runner leaves its Fast DDS shared-memory segments behind; remove the unused ones.
+void clean_dds_shm() {
+  if (std::system("command -v fastdds > /dev/null 2>&1") != 0) return;
+  Process clean({"/bin/sh", "-c", "fastdds shm clean > /dev/null 2>&1"});
+  clean.wait_exit(20000);
+}
+
+// Every CSV ends with a complete line and has as many fields per row as its header.
+void expect_complete_recording(const fs::path& dir) {
+  EXPECT_TRUE(fs::exists(dir / "run.yaml"));
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".csv") continue;
+    ++files;
+    const std::string text = slurp(e.path());
+    ASSERT_FALSE(text.empty()) << e.path();
+    EXPECT_EQ(text.back(), '\n') << e.path();
+    auto csv = read_csv(e.path());
+    for (const auto& row : csv.rows) ASSERT_EQ(row.size(), csv.header.size()) << e.path();
+  }
+  EXPECT_GE(files, 4);
+}
+
+double column_max_abs_diff(const servoflow::test::Csv& a, const servoflow::test::Csv& b, const std::string& col,
+                           double t_end, int* compared) {
+  const int ca = a.column(col), cb = b.column(col);
+  std::map<long, double> bt;
+  for (const auto& r : b.rows) bt[std::lround(r[0] * 1e6)] = r[static_cast<std::size_t>(cb)];
+  double worst = 0;
+  *compared = 0;
+  for (const auto& r : a.rows) {
+    if (r[0] > t_end) break;
+    auto it = bt.find(std::lround(r[0] * 1e6));
+    if (it == bt.end()) continue;
+    worst = std::max(worst, std::abs(r[static_cast<std::size_t>(ca)] - it->second));
+    ++*compared;
+  }
+  return worst;
+}
+
+double max_tracking_error(const servoflow::test::Csv& est, const servoflow::test::Csv& ref, double t_end) {
+  int n = 0;
+  return column_max_abs_diff(est, ref, "position.0", t_end, &n);
+}
+
+// The same graph, the same 2 s: lockstep simulation (plant.dc_motor at 10 kHz, zero transport
+// delay) against realtime on the emulator (the same motor model, duty x 24 V, 4096-count encoder,
+// 1 kHz FEEDBACK). They differ by what a board adds: FEEDBACK is 0-1 ms old when the controller
+// reads it (the board's clock is not synchronised with the executor's), each frame spends 0.13 ms
+// (COMMAND) and 0.31 ms (FEEDBACK) on the 1 Mbaud line, the duty is quantised to 1e-4 (2.4 mV),
+// and the host's scheduling: a late tick holds the old duty longer. Emulator and runner run at
+// SCHED_FIFO (--fifo), as a hardware run should; without it, on this shared 2-core VM under a load
+// of 5, ticks started up to 18 ms late and the emulator went silent for up to 115 ms, and the
+// deviation grew to 12-25 mrad (once 0.5 rad, when the board's silence let the integrator wind up).
+// With it (measured): the sim's error peaks at 13.1 mrad during the 1 rad rise, the realtime run's
+// at 13.5-14.3 mrad, and the two trajectories stay within 1.5-7.7 mrad of each other. The bounds
+// keep a 2.5x margin on that and still catch a wrong gain scaling, unit, encoder resolution or
+// sign (each moves the trajectory by far more); the settled position is checked to 2 counts.
+TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--seed", "3"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+
+  const fs::path sim_dir = out_dir("tracking_sim"), hw_dir = out_dir("tracking_hw");
+  Process sim({kBin, "run", kMotorPid, "--duration", "2", "--domain", "140", "--no-progress", "--record", sim_dir.string()});
+  ASSERT_EQ(sim.wait_exit(30000), 0) << sim.err();
+  Process hw(hw_run(kMotorPid, emu.path, 141, hw_dir.string(), 2.0));
+  ASSERT_EQ(hw.wait_exit(30000), 0) << hw.err() << emu.proc.err();
+  EXPECT_NE(hw.err().find("completed"), std::string::npos) << hw.err();
+
+  auto sim_est = read_csv(sim_dir / "motor.estimate.csv");
+  auto hw_est = read_csv(hw_dir / "motor.estimate.csv");
+  auto ref = read_csv(sim_dir / "motor.reference.csv");
+  ASSERT_GT(hw_est.rows.size(), 1900u);
+  int compared = 0;
+  const double diff = column_max_abs_diff(hw_est, sim_est, "position.0", 2.0, &compared);
+  EXPECT_GT(compared, 1900);
+  const double e_sim = max_tracking_error(sim_est, ref, 2.0);
+  const double e_hw = max_tracking_error(hw_est, ref, 2.0);
+  std::printf("tracking: max |q_hw - q_sim| = %.5f rad over %d samples; max error sim %.5f rad, hw %.5f rad\n", diff,
+              compared, e_sim, e_hw);
+  // The trajectory rises by 1 rad: within 2 % of the simulation at every millisecond.
+  EXPECT_LT(diff, 0.02) << hw.err();
+  EXPECT_LT(e_hw, 1.5 * e_sim + 0.005) << hw.err();
+  EXPECT_GT(e_hw, 0.7 * e_sim);  // not suspiciously better: it is the same loop plus delay
+  // Both settle on the end of the rise (1 rad from t = 1.5 s), to the encoder count.
+  const double q_end_sim = sim_est.rows.back()[static_cast<std::size_t>(sim_est.column("position.0"))];
+  const double q_end_hw = hw_est.rows.back()[static_cast<std::size_t>(hw_est.column("position.0"))];
+  EXPECT_NEAR(q_end_hw, q_end_sim, 2 * 2 * M_PI / 4096);
+  EXPECT_NEAR(q_end_hw, 1.0, 0.005);
+  // The board's counters: every COMMAND arrived intact (the pty does not lose bytes).
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  auto s = emu.stats("exit");
+  EXPECT_EQ(s["rx_crc_errors"], 0);
+  EXPECT_GE(s["rx_frames"], 1900);
+  EXPECT_EQ(s["commands_rejected"], 0);
+}
+
+// The runner dies mid-jog (SIGKILL: no safe state, no last zero command). The board's watchdog
+// must zero the output within its 50 ms, and say so: in its log and in what it sends.
+TEST(Hil, WatchdogZeroesTheOutputsWhenTheRunnerIsKilled) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "2400"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  Process runner(hw_run(kJog, emu.path, 142, "", 30.0,
+                        {"--set", "jog.channels=1", "--set", "driver.channels=1", "--set", "estimator.channels=1",
+                         "--set", "jog.value=0.2", "--set", "jog.duration=0"}));
+  // The board logs its first valid command; after a few more the jog duty is certainly applied.
+  ASSERT_TRUE(emu.proc.wait_for_stderr("first command", 15000)) << emu.proc.err() << runner.err();
+  ASSERT_TRUE(runner.wait_for_stderr("running 'jog'", 15000)) << runner.err();
+  runner.signal(SIGKILL);
+  EXPECT_EQ(runner.wait_exit(10000), 128 + SIGKILL);
+  clean_dds_shm();
+
+  ASSERT_TRUE(emu.proc.wait_for_stderr("watchdog tripped", 5000)) << emu.proc.err();
+  std::smatch m;
+  const std::string log = emu.proc.err();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(no valid COMMAND for ([0-9.]+) ms \(timeout 50 ms.*ch0 was (-?\d+))")))
+      << log;
+  const double gap_ms = std::stod(m[1]);
+  EXPECT_EQ(std::stoi(m[2]), 2000) << "the jog duty 0.2 was applied when the runner died";
+  EXPECT_GE(gap_ms, 50.0);
+  EXPECT_LE(gap_ms, 70.0) << "the emulator woke late (loaded machine?)";
+
+  // Ask the board itself: open the line the dead runner held, PING, and read what it streams.
+  servoflow::board::SerialPort port;
+  port.open(emu.path, 1000000);
+  std::uint8_t frame[servoflow::board::kMaxFrameSize];
+  const std::size_t n = servoflow::board::encode(servoflow::board::PingMsg{42}, frame, sizeof frame);
+  ASSERT_EQ(port.write(frame, n).size, n);
+  servoflow::board::FrameParser parser;
+  bool heartbeat = false, feedback = false;
+  const std::int64_t deadline = servoflow::test::mono_ms() + 3000;
+  while (!(heartbeat && feedback) && servoflow::test::mono_ms() < deadline) {
+    port.wait_readable(100);
+    std::uint8_t buf[512];
+    servoflow::board::IoResult r = port.read(buf, sizeof buf);
+    parser.feed(buf, r.size, [&](const servoflow::board::FrameView& f) {
+      servoflow::board::HeartbeatMsg h;
+      servoflow::board::FeedbackMsg fb;
+      if (decode(f, h) == servoflow::board::DecodeStatus::ok && h.token == 42) {
+        heartbeat = true;
+        EXPECT_TRUE(h.status & servoflow::board::status::kWatchdogTripped);
+        EXPECT_EQ(h.watchdog_trips, 1u);
+      } else if (decode(f, fb) == servoflow::board::DecodeStatus::ok) {
+        feedback = true;
+        EXPECT_EQ(fb.applied[0], 0);
+        EXPECT_TRUE(fb.status & servoflow::board::status::kWatchdogTripped);
+      }
+    });
+  }
+  EXPECT_TRUE(heartbeat);
+  EXPECT_TRUE(feedback);
+}
+
+// The board goes away mid-run: the run stops with exit 1 and an error naming the device; the
+// recording is complete and ends with the driver's zero.
+TEST(Hil, DisconnectStopsTheRunNamingTheDevice) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--disconnect-after", "1.0"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  const fs::path dir = out_dir("disconnect");
+  Process runner(hw_run(kMotorPid, emu.path, 143, dir.string(), 10.0));
+  EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  EXPECT_EQ(emu.proc.wait_exit(5000), 0) << emu.proc.err();
+  EXPECT_NE(runner.err().find("board " + emu.path + " disconnected (read: "), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("last FEEDBACK"), std::string::npos) << runner.err();
+  expect_complete_recording(dir);
+  auto duty = read_csv(dir / "motor.duty.csv");
+  ASSERT_GT(duty.rows.size(), 200u);  // it ran for a while (the emulator's 1 s minus start-up)
+  EXPECT_LT(duty.rows.back()[0], 2.0);
+  EXPECT_EQ(duty.rows.back()[2], 0.0);
+}
+
+// The board hangs (no more FEEDBACK, nothing read): the driver's feedback timeout stops the run.
+TEST(Hil, FeedbackLossFaultsTheDriverWithWhatItLastHeard) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--stall-after", "0.8"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  Process runner(hw_run(kMotorPid, emu.path, 144, "", 10.0));
+  EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  EXPECT_NE(runner.err().find("board " + emu.path + ": no FEEDBACK for"), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("(feedback_timeout 100 ms); last FEEDBACK"), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("node 'driver' faulted"), std::string::npos) << runner.err();
+}
+
+// 2 % of the frames in each direction get a damaged byte: the run completes, both ends count
+// the damage, and no damaged frame is taken for a good one.
+TEST(Hil, CorruptionIsCountedAndTheRunCompletes) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--corrupt", "0.02", "--seed", "7"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  const fs::path dir = out_dir("corruption");
+  Process runner(hw_run(kMotorPid, emu.path, 145, dir.string(), 2.0));
+  ASSERT_EQ(runner.wait_exit(30000), 0) << runner.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  auto s = emu.stats("exit");
+  std::smatch m;
+  const std::string log = runner.err();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(host side: rx (\d+) frames .*?, (\d+) CRC errors, (\d+) header errors)")))
+      << log;
+  const double host_bad = std::stod(m[2]) + std::stod(m[3]);
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(board side: rx (\d+) frames, (\d+) CRC errors, (\d+) header errors)")))
+      << log;
+  const double board_bad = std::stod(m[2]) + std::stod(m[3]);
+  std::printf("corruption: injected h2b %g b2h %g; detected by the board %g, by the host %g\n", s["h2b_corrupted"],
+              s["b2h_corrupted"], board_bad, host_bad);
+  // ~2000 commands and ~2000 feedbacks at 2 %: about 40 damaged each way.
+  EXPECT_GE(s["h2b_corrupted"], 15);
+  EXPECT_GE(s["b2h_corrupted"], 15);
+  // A damaged sync byte is lost as garbage, not counted as a frame error (2 of ~15-31 bytes);
+  // everything else is caught by ~LEN or the CRC. Never more detections than injections.
+  EXPECT_LE(board_bad, s["h2b_corrupted"]);
+  EXPECT_GE(board_bad, 0.6 * s["h2b_corrupted"]);
+  EXPECT_GE(host_bad, 10);
+  EXPECT_LE(host_bad, s["b2h_corrupted"]);
+  expect_complete_recording(dir);
+  auto est = read_csv(dir / "motor.estimate.csv");
+  EXPECT_NEAR(est.rows.back()[static_cast<std::size_t>(est.column("position.0"))], 1.0, 0.02);
+}
+
+// A command outside the driver's limits never reaches the wire, and the run stops saying why.
+TEST(Hil, OutOfLimitsCommandIsRefusedBeforeTheWire) {
+  Emulator emu({"--motors", "6", "--model", "drum"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  Process runner(hw_run(kJog, emu.path, 146, "", 1.0, {"--set", "jog.channel=3", "--set", "jog.value=0.5"}));
+  EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  EXPECT_NE(runner.err().find("command 0.5 on channel 3 is outside the limits [-0.3, 0.3]; not sent"), std::string::npos)
+      << runner.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  EXPECT_EQ(emu.stats("exit")["max_duty"], 0) << emu.proc.err();
+}
+
+// Jog: 15 % duty on channel 3 of a six-drum board for 0.5 s winds drum 3 and no other.
+TEST(Hil, JogMovesOnlyTheJoggedChannel) {
+  Emulator emu({"--motors", "6", "--model", "drum"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  const fs::path dir = out_dir("jog");
+  Process runner(hw_run(kJog, emu.path, 147, dir.string(), 1.0,
+                        {"--set", "jog.channel=3", "--set", "jog.value=0.15", "--set", "jog.duration=0.5"}));
+  ASSERT_EQ(runner.wait_exit(20000), 0) << runner.err();
+  auto sensors = read_csv(dir / "jog.sensors.csv");
+  ASSERT_FALSE(sensors.rows.empty());
+  const auto& last = sensors.rows.back();
+  for (int i = 0; i < 6; ++i) {
+    const double counts = last[static_cast<std::size_t>(sensors.column("encoder_counts." + std::to_string(i)))];
+    if (i == 3)
+      EXPECT_GT(counts, 50) << "drum 3 did not wind";
+    else
+      EXPECT_EQ(counts, 0) << "drum " << i << " moved";
+  }
+  auto applied = read_csv(dir / "jog.applied.csv");
+  double peak = 0;
+  for (const auto& r : applied.rows) peak = std::max(peak, r[static_cast<std::size_t>(applied.column("value.3"))]);
+  EXPECT_DOUBLE_EQ(peak, 0.15);
+  EXPECT_EQ(applied.rows.back()[static_cast<std::size_t>(applied.column("value.3"))], 0.0);
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  EXPECT_EQ(emu.stats("exit")["max_duty"], 1500);
+}
+
+}  // namespace
