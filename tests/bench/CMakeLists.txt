@@ -5,3 +5,12 @@ target_link_libraries(bench_runtime PRIVATE servoflow::runtime)
 target_compile_definitions(bench_runtime PRIVATE SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            SERVOFLOW_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
 set_target_properties(bench_runtime PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The hardware path: round trip through the emulator's pty, deadlines met in realtime mode.
+# Run: build/bin/bench_board [seconds]
+add_executable(bench_board bench_board.cpp)
+target_link_libraries(bench_board PRIVATE servoflow::runtime servoflow::board)
+target_compile_definitions(bench_board PRIVATE SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SERVOFLOW_BINARY="$<TARGET_FILE:servoflow>")
+set_target_properties(bench_board PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(bench_board servoflow)
