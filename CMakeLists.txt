@@ -12,6 +12,9 @@ endif()
 
 option(SERVOFLOW_BUILD_TESTS "Build the unit, plugin and graph tests" ${PROJECT_IS_TOP_LEVEL})
 option(SERVOFLOW_BUILD_BENCH "Build the benchmarks under tests/bench" ${PROJECT_IS_TOP_LEVEL})
+# The board protocol's libFuzzer target (tests/fuzz), built with clang++ and run by ctest for a
+# bounded number of inputs. Needs clang and libclang-rt-14-dev (tools/setup.sh installs them).
+option(SERVOFLOW_FUZZ "Build and test the libFuzzer target of the board protocol (needs clang++)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
   gnuplot-nox
+  clang libclang-rt-14-dev
 )
 
 missing=()
