@@ -382,6 +382,20 @@ RunReport Executor::run() {
   lockstep_ = g_.spec.clock.mode == ClockMode::lockstep;
   duration_ns_ = g_.spec.clock.duration_ns;
   bind();
+  // Only now, with the participant's threads already started: threads inherit the policy of the
+  // thread that creates them, and Fast DDS threads at SCHED_FIFO (spinning on its shared-memory
+  // locks) starved the DDS processes of other runs on the same host.
+  if (opt_.realtime_fifo) {
+    sched_param sp{};
+    sp.sched_priority = 80;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) spdlog::warn("SCHED_FIFO refused (needs CAP_SYS_NICE)");
+  }
+  if (opt_.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(opt_.cpu, &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0) spdlog::warn("cannot pin to CPU {}", opt_.cpu);
+  }
   if (order_.empty()) {
     report.exit_code = kExitError;
     report.message = "process '" + opt_.process + "' has no nodes";
@@ -609,23 +623,18 @@ RunReport run_graph(const RunOptions& opt) {
   sigaction(SIGTERM, &sa, &old_term);
 
   if (opt.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) spdlog::warn("mlockall failed (needs CAP_IPC_LOCK)");
-  if (opt.realtime_fifo) {
-    sched_param sp{};
-    sp.sched_priority = 80;
-    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) spdlog::warn("SCHED_FIFO refused (needs CAP_SYS_NICE)");
-  }
-  if (opt.cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(opt.cpu, &set);
-    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0) spdlog::warn("cannot pin to CPU {}", opt.cpu);
-  }
+  // SCHED_FIFO and pinning are applied by the executor after the DDS participant exists, so that
+  // only the executor thread gets them (see Executor::run).
   try {
     Executor ex(g, opt);
     report = ex.run();
   } catch (const std::exception& e) {
     report.exit_code = kExitError;
     report.message = e.what();
+  }
+  if (opt.realtime_fifo) {
+    sched_param sp{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);  // the caller's thread gets its policy back
   }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
