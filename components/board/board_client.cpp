@@ -186,7 +186,12 @@ void BoardClient::handle(const FrameView& f, std::int64_t now_ns) noexcept {
         ++stats_.ignored;
         return;
       }
-      if (stats_.feedback > 0) stats_.feedback_lost += static_cast<std::uint16_t>(m.counter - feedback_.counter - 1);
+      if (stats_.feedback > 0) {
+        stats_.feedback_lost += static_cast<std::uint16_t>(m.counter - feedback_.counter - 1);
+        if (m.time_us > feedback_.time_us && m.time_us - feedback_.time_us > stats_.max_board_gap_us)
+          stats_.max_board_gap_us = m.time_us - feedback_.time_us;
+        if (now_ns - feedback_ns_ > stats_.max_arrival_gap_ns) stats_.max_arrival_gap_ns = now_ns - feedback_ns_;
+      }
       feedback_ = m;
       feedback_ns_ = now_ns;
       ++stats_.feedback;
@@ -240,15 +245,17 @@ bool BoardClient::send_ping(std::uint32_t token) noexcept {
 
 std::string BoardClient::summary() const {
   const ParserStats& r = parser_.stats();
-  char s[320];
+  char s[400];
   std::snprintf(s, sizeof s,
                 "rx %llu frames (%llu feedback, %llu lost by counter), %llu CRC errors, %llu header errors, "
-                "%llu discarded bytes; tx %llu frames, %llu dropped; %llu board errors",
+                "%llu discarded bytes; tx %llu frames, %llu dropped; %llu board errors; FEEDBACK gaps up to %.1f ms "
+                "(board clock), %.1f ms (arrival)",
                 static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(stats_.feedback),
                 static_cast<unsigned long long>(stats_.feedback_lost), static_cast<unsigned long long>(r.crc_errors),
                 static_cast<unsigned long long>(r.header_errors + r.oversize),
                 static_cast<unsigned long long>(r.discarded_bytes), static_cast<unsigned long long>(stats_.tx_frames),
-                static_cast<unsigned long long>(stats_.tx_dropped), static_cast<unsigned long long>(stats_.board_errors));
+                static_cast<unsigned long long>(stats_.tx_dropped), static_cast<unsigned long long>(stats_.board_errors),
+                stats_.max_board_gap_us * 1e-3, stats_.max_arrival_gap_ns * 1e-6);
   return s;
 }
 

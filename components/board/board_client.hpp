@@ -23,6 +23,8 @@ struct ClientStats {
   std::uint64_t board_errors = 0;     // ERROR frames received
   std::uint64_t decode_errors = 0;    // CRC-valid frames with a wrong length or field
   std::uint64_t ignored = 0;          // frames of unknown type, or stale (before our CONFIG_ACK)
+  std::uint64_t max_board_gap_us = 0; // longest board-clock interval between consecutive FEEDBACKs
+  std::int64_t max_arrival_gap_ns = 0;  // longest host-clock interval between FEEDBACK arrivals
 };
 
 // The host's end of one board connection: a SerialPort, a FrameParser, the configuration

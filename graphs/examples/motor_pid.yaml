@@ -8,8 +8,9 @@
 # gains and limits are the sim's divided by the 24 V supply, so the law is the same. Both board
 # blocks name the device; set both (they share one connection):
 #   dev=/dev/ttyUSB0   # or the path `servoflow board-emu --counts-per-rev 4096` prints
-#   servoflow run graphs/examples/motor_pid.yaml --variant hw --mode realtime \
+#   servoflow run graphs/examples/motor_pid.yaml --variant hw \
 #       --set driver.device=$dev --set estimator.device=$dev
+# (the variant switches the clock to realtime; the driver refuses to run faster than real time).
 graph: motor_pid
 include: [motor.yaml]
 clock: {mode: lockstep, period: 1ms, duration: 10s}
@@ -53,7 +54,8 @@ processes:
 
 variants:
   hw:
-    description: the motor on a serial board (or servoflow board-emu); run in realtime mode
+    description: the motor on a serial board (or servoflow board-emu), in realtime
+    clock: {mode: realtime}
     nodes:
       pid:
         params: {kp: 6.25, ki: 2.0833333333333335, kd: 0.125, output_min: -1.0, output_max: 1.0,

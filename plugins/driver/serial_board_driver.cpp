@@ -87,10 +87,16 @@ Status SerialBoardDriver::fail(const char* format, ...) {
   return Status::fault(fault_.data());
 }
 
-Status SerialBoardDriver::step(const StepContext&) {
+Status SerialBoardDriver::step(const StepContext& ctx) {
   board::BoardClient& c = link_->client();
   const std::int64_t now = board::BoardClient::monotonic_ns();
   c.poll(now);
+  // Realtime ticks never run early, so an executor clock ahead of the wall clock means lockstep
+  // (simulated time, as fast as possible): a real motor cannot follow that.
+  if (ctx.t - (now - activated_ns_) * 1e-9 > 0.02)
+    return fail("board %s: the graph runs faster than real time (t = %.3f s after %.3f s of wall time); a board "
+                "graph needs clock.mode realtime (--mode realtime)",
+                device_.c_str(), ctx.t, (now - activated_ns_) * 1e-9);
   char last[320];
   if (c.state() == board::BoardClient::State::disconnected) {
     board::describe_last_received(c, now, last, sizeof last);

@@ -9,4 +9,6 @@ target_compile_definitions(test_hil PRIVATE
   SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/recordings")
 add_dependencies(test_hil servoflow servoflow_plugin_control servoflow_plugin_driver servoflow_plugin_estimator
                  servoflow_plugin_plant servoflow_plugin_trajectory)
-gtest_discover_tests(test_hil PROPERTIES LABELS hil TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+# RUN_SERIAL: realtime runs measure timing, and their SCHED_FIFO processes must not disturb the
+# DDS tests of a parallel ctest.
+gtest_discover_tests(test_hil PROPERTIES LABELS hil TIMEOUT 60 RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
