@@ -7,6 +7,13 @@
 #include "board/serial_port.hpp"
 
 namespace servoflow {
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+}  // namespace
 
 SerialBoardDriver::~SerialBoardDriver() {
   if (link_) link_->clear_driver(node_);
@@ -30,10 +37,10 @@ void SerialBoardDriver::configure(ConfigureContext& ctx) {
     throw ConfigError("channels must be 1.." + std::to_string(board::kMaxBoardChannels) + " (got " +
                       std::to_string(channels_) + ")");
   if (!(min_ >= -1.0 && min_ <= 0.0 && max_ >= 0.0 && max_ <= 1.0 && min_ < max_))
-    throw ConfigError("min and max must satisfy -1 <= min <= 0 <= max <= 1 and min < max (got [" + std::to_string(min_) +
-                      ", " + std::to_string(max_) + "])");
+    throw ConfigError("min and max must satisfy -1 <= min <= 0 <= max <= 1 and min < max (got [" + num(min_) + ", " +
+                      num(max_) + "])");
   if (!(watchdog_timeout_ >= 0.001 && watchdog_timeout_ <= 10.0))
-    throw ConfigError("watchdog_timeout must be 1 ms .. 10 s (got " + std::to_string(watchdog_timeout_) + " s)");
+    throw ConfigError("watchdog_timeout must be 1 ms .. 10 s (got " + num(watchdog_timeout_) + " s)");
   if (!(feedback_timeout_ > 0.0)) throw ConfigError("feedback_timeout must be > 0");
   if (!(connect_timeout_ > 0.0)) throw ConfigError("connect_timeout must be > 0");
   if (device_.empty()) throw ConfigError("device must name the board's serial device");

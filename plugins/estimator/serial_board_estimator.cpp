@@ -48,10 +48,14 @@ void SerialBoardEstimator::configure(ConfigureContext& ctx) {
   if (!board::SerialPort::baud_supported(baud_)) throw ConfigError("baud " + std::to_string(baud_) + " is not supported");
   const std::size_t frame = board::feedback_payload_size(channels_, load_cells_) + board::kFrameOverhead;
   const double load = board::line_load(feedback_rate_, frame, baud_);
-  if (load > 0.8)
-    throw ConfigError("feedback_rate " + std::to_string(feedback_rate_) + " Hz of " + std::to_string(frame) +
-                      "-byte frames needs " + std::to_string(static_cast<int>(100 * load)) + " % of " +
-                      std::to_string(baud_) + " baud (the board accepts up to 80 %): lower the rate or raise the baud");
+  if (load > 0.8) {
+    char why[256];
+    std::snprintf(why, sizeof why,
+                  "feedback_rate %g Hz of %zu-byte frames needs %.0f %% of %d baud (the board accepts up to 80 %%): "
+                  "lower the rate or raise the baud",
+                  feedback_rate_, frame, 100 * load, baud_);
+    throw ConfigError(why);
+  }
   estimation::EncoderEstimatorConfig c;
   c.encoder = estimation::EncoderConfig{cpr_, false};
   c.velocity_filter_hz = velocity_hz_;

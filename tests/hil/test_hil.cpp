@@ -351,6 +351,23 @@ TEST(Hil, OutOfLimitsCommandIsRefusedBeforeTheWire) {
   EXPECT_EQ(emu.stats("exit")["max_duty"], 0) << emu.proc.err();
 }
 
+// Board configuration errors are graph errors: `servoflow check` reports them without hardware.
+TEST(Hil, BoardConfigurationErrorsAreFoundByCheck) {
+  for (const char* name : {"board_channel_mismatch.yaml", "board_baud_and_limits.yaml"}) {
+    const std::string file = std::string(SERVOFLOW_SOURCE_DIR) + "/tests/hil/graphs/" + name;
+    Process check({kBin, "check", file});
+    EXPECT_EQ(check.wait_exit(20000), 1) << check.err();
+    std::istringstream text(slurp(file));
+    int expectations = 0;
+    for (std::string line; std::getline(text, line);)
+      if (line.rfind("# expect: ", 0) == 0) {
+        ++expectations;
+        EXPECT_NE(check.err().find(line.substr(10)), std::string::npos) << "missing: " << line << "\nin:\n" << check.err();
+      }
+    EXPECT_GT(expectations, 0);
+  }
+}
+
 // A board graph forced into lockstep would command a real motor as fast as the CPU allows.
 TEST(Hil, LockstepOnABoardIsRefused) {
   Emulator emu({"--motors", "1", "--counts-per-rev", "4096"});
