@@ -380,14 +380,16 @@ TEST(Hil, LockstepOnABoardIsRefused) {
   EXPECT_NE(runner.err().find("needs clock.mode realtime"), std::string::npos) << runner.err();
 }
 
-// Jog: 15 % duty on channel 3 of a six-drum board for 0.5 s winds drum 3 and no other.
+// Jog: 15 % duty on channel 3 of a six-drum board for 0.5 s winds drum 3 and no other; the load
+// cells, calibrated by the estimator, read each cable's tension.
 TEST(Hil, JogMovesOnlyTheJoggedChannel) {
   Emulator emu({"--motors", "6", "--model", "drum"});
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
   const fs::path dir = out_dir("jog");
   Process runner(hw_run(kJog, emu.path, 147, dir.string(), 1.0,
                         {"--set", "jog.channel=3", "--set", "jog.value=0.15", "--set", "jog.duration=0.5", "--set",
-                         "driver.feedback_timeout=2s"}));
+                         "driver.feedback_timeout=2s", "--set", "estimator.load_cells=6", "--set",
+                         "estimator.load_cell_scale=[0.001, 0.001, 0.001, 0.001, 0.001, 0.001]"}));
   ASSERT_EQ(runner.wait_exit(20000), 0) << runner.err();
   auto sensors = read_csv(dir / "jog.sensors.csv");
   ASSERT_FALSE(sensors.rows.empty());
@@ -399,6 +401,10 @@ TEST(Hil, JogMovesOnlyTheJoggedChannel) {
     else
       EXPECT_EQ(counts, 0) << "drum " << i << " moved";
   }
+  // Load cells: each cable holds the emulator's 0.3 kg (9.81 m/s^2), read at 0.001 N per count.
+  for (int j = 0; j < 6; ++j)
+    EXPECT_NEAR(last[static_cast<std::size_t>(sensors.column("load_cells." + std::to_string(j)))], 0.3 * 9.81, 0.002)
+        << "load cell " << j;
   auto applied = read_csv(dir / "jog.applied.csv");
   double peak = 0;
   for (const auto& r : applied.rows) peak = std::max(peak, r[static_cast<std::size_t>(applied.column("value.3"))]);
