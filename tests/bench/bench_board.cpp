@@ -74,8 +74,13 @@ bool round_trip(bool fifo, int baud, int feedback_hz, int samples, Percentiles& 
   cfg.channels = 1;
   cfg.feedback_hz = static_cast<std::uint16_t>(feedback_hz);
   cfg.watchdog_ms = 100;
-  c.open();
-  c.configure(cfg, 2.0);
+  try {  // an exception must not skip ~Process (it kills the emulator)
+    c.open();
+    c.configure(cfg, 2.0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return false;
+  }
   std::vector<double> rtt_us;
   rtt_us.reserve(static_cast<std::size_t>(samples));
   missed = 0;
