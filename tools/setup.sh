@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
   gnuplot-nox   # plots (servoflow plot / experiment): its pngcairo and svg terminals work headless
+  clang libclang-rt-14-dev   # the board protocol fuzz target (libFuzzer)
 )
 
 missing=()

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "constant_command_block.hpp"
 #include "control/pid.hpp"
 #include "dual_pid_block.hpp"
 #include "hybrid_block.hpp"
@@ -120,4 +121,6 @@ SERVOFLOW_PLUGIN("control", SERVOFLOW_BLOCK("control.pid", servoflow::PidBlock,
                  SERVOFLOW_BLOCK("control.hybrid", servoflow::HybridBlock,
                                  "hybrid computed-torque state-space control of third-order motors, with the paper's ablations"),
                  SERVOFLOW_BLOCK("control.dual_pid", servoflow::DualPidBlock,
-                                 "ICaSbot Eq. (19): PWM feedforward + PID on drum angle/speed + PID on drum torque r T"))
+                                 "ICaSbot Eq. (19): PWM feedforward + PID on drum angle/speed + PID on drum torque r T"),
+                 SERVOFLOW_BLOCK("control.constant", servoflow::ConstantCommandBlock,
+                                 "open-loop command on a time window (jog, step test)"))

@@ -9,6 +9,7 @@
 
 #include "cable_estimator_block.hpp"
 #include "estimation/encoder.hpp"
+#include "serial_board_estimator.hpp"
 #include "servoflow/plugin.hpp"
 
 namespace servoflow {
@@ -79,4 +80,6 @@ class EncoderEstimatorBlock : public Block {
 SERVOFLOW_PLUGIN("estimator", SERVOFLOW_BLOCK("estimator.encoder", servoflow::EncoderEstimatorBlock,
                                               "encoder counts to angle, filtered speed and acceleration"),
                  SERVOFLOW_BLOCK("estimator.cable", servoflow::CableEstimatorBlock,
-                                 "six-cable robot: encoders -> drum angles/speeds -> pose by forward kinematics; load cells -> tensions"))
+                                 "six-cable robot: encoders -> drum angles/speeds -> pose by forward kinematics; load cells -> tensions"),
+                 SERVOFLOW_BLOCK("estimator.serial_board", servoflow::SerialBoardEstimator,
+                                 "encoder counts and load cells from a motor-controller board; angle, speed like estimator.encoder"))

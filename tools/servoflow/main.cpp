@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "board_emu.hpp"
 #include "experiment_runner.hpp"
 #include "plot.hpp"
 #include "servoflow/monitor.hpp"
@@ -146,6 +147,8 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--unit", plot.unit, "unit of the plotted values, shown on the axis as [unit]");
   plot_cmd->add_option("--from", plot.from, "start of the time window, s");
   plot_cmd->add_option("--to", plot.to, "end of the time window, s");
+  servoflow::tools::BoardEmuOptions emu;
+  auto* emu_cmd = servoflow::tools::add_board_emu_command(app, emu);
 
   try {
     app.parse(argc, argv);
@@ -182,6 +185,7 @@ int main(int argc, char** argv) {
     rec.command_line = cl;
     return servoflow::record_topics(rec);
   }
+  if (*emu_cmd) return servoflow::tools::run_board_emu(emu);
   if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   if (*exp_cmd) return servoflow::run_experiment(exp);

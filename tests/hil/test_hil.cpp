@@ -1,0 +1,418 @@
+// Hardware-in-the-loop: the hardware path end to end against `servoflow board-emu` on a real
+// pseudo-terminal. Each test starts its own emulator, reads its pty path from stdout, and runs
+// `servoflow run ... --variant hw --mode realtime` against it as a child process. Waits are on
+// pipes and process exits with deadlines; the only timing bound (the watchdog's) has a wide
+// margin and is measured on the emulator's clock.
+
+#include <gtest/gtest.h>
+
+#include <board/frame_parser.hpp>
+#include <board/protocol.hpp>
+#include <board/serial_port.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "../runtime/test_util.hpp"
+#include "process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using servoflow::test::Process;
+using servoflow::test::read_csv;
+using servoflow::test::slurp;
+
+const std::string kBin = SERVOFLOW_BINARY;
+const std::string kMotorPid = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/motor_pid.yaml";
+const std::string kJog = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/jog.yaml";
+
+fs::path out_dir(const std::string& name) {
+  fs::path d = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+struct Emulator {
+  explicit Emulator(std::vector<std::string> args) : proc([&] {
+    args.insert(args.begin(), {kBin, "board-emu"});
+    return args;
+  }()) {
+    if (!proc.wait_for_stdout_line(path, 10000)) path.clear();
+  }
+  // The `board-emu: <what>: k=v ...` line as a map (the last one printed).
+  std::map<std::string, double> stats(const std::string& what) const {
+    std::map<std::string, double> m;
+    const std::string tag = "board-emu: " + what + ": ";
+    const auto at = proc.err().rfind(tag);
+    if (at == std::string::npos) return m;
+    std::istringstream line(proc.err().substr(at + tag.size(), proc.err().find('\n', at) - at - tag.size()));
+    for (std::string kv; line >> kv;) {
+      const auto eq = kv.find('=');
+      if (eq != std::string::npos) m[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
+    }
+    return m;
+  }
+  Process proc;
+  std::string path;
+};
+
+std::vector<std::string> hw_run(const std::string& graph, const std::string& device, int domain, const std::string& record,
+                                double duration, std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {kBin,       "run",          graph,         "--variant",        "hw",
+                                "--mode",   "realtime",     "--duration",  std::to_string(duration),
+                                "--domain", std::to_string(domain),        "--no-progress",
+                                "--set",    "driver.device=" + device,     "--set", "estimator.device=" + device};
+  if (!record.empty()) a.insert(a.end(), {"--record", record});
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// A SIGKILLed runner leaves its Fast DDS shared-memory segments behind; remove the unused ones.
+void clean_dds_shm() {
+  if (std::system("command -v fastdds > /dev/null 2>&1") != 0) return;
+  Process clean({"/bin/sh", "-c", "fastdds shm clean > /dev/null 2>&1"});
+  clean.wait_exit(20000);
+}
+
+// Every CSV ends with a complete line and has as many fields per row as its header.
+void expect_complete_recording(const fs::path& dir) {
+  EXPECT_TRUE(fs::exists(dir / "run.yaml"));
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".csv") continue;
+    ++files;
+    const std::string text = slurp(e.path());
+    ASSERT_FALSE(text.empty()) << e.path();
+    EXPECT_EQ(text.back(), '\n') << e.path();
+    auto csv = read_csv(e.path());
+    for (const auto& row : csv.rows) ASSERT_EQ(row.size(), csv.header.size()) << e.path();
+  }
+  EXPECT_GE(files, 4);
+}
+
+double column_max_abs_diff(const servoflow::test::Csv& a, const servoflow::test::Csv& b, const std::string& col,
+                           double t_end, int* compared) {
+  const int ca = a.column(col), cb = b.column(col);
+  std::map<long, double> bt;
+  for (const auto& r : b.rows) bt[std::lround(r[0] * 1e6)] = r[static_cast<std::size_t>(cb)];
+  double worst = 0;
+  *compared = 0;
+  for (const auto& r : a.rows) {
+    if (r[0] > t_end) break;
+    auto it = bt.find(std::lround(r[0] * 1e6));
+    if (it == bt.end()) continue;
+    worst = std::max(worst, std::abs(r[static_cast<std::size_t>(ca)] - it->second));
+    ++*compared;
+  }
+  return worst;
+}
+
+double max_tracking_error(const servoflow::test::Csv& est, const servoflow::test::Csv& ref, double t_end) {
+  int n = 0;
+  return column_max_abs_diff(est, ref, "position.0", t_end, &n);
+}
+
+// Largest start lateness of a realtime run's 1 kHz group, from its report (ms), -1 if absent.
+double max_jitter_ms(const std::string& err) {
+  std::smatch m;
+  if (!std::regex_search(err, m, std::regex(R"(1000 Hz +\d+ +\d+ +[0-9.]+ us +[0-9.]+ us +([0-9.]+) us)"))) return -1;
+  return std::stod(m[1]) * 1e-3;
+}
+
+// The longest FEEDBACK gaps the driver logged (board clock, arrival), ms; -1 if absent.
+std::pair<double, double> feedback_gaps_ms(const std::string& err) {
+  std::smatch m;
+  if (!std::regex_search(err, m, std::regex(R"(FEEDBACK gaps up to ([0-9.]+) ms \(board clock\), ([0-9.]+) ms \(arrival\))")))
+    return {-1, -1};
+  return {std::stod(m[1]), std::stod(m[2])};
+}
+
+// A realtime run whose ticks started more than this late was starved by the machine, not by us.
+constexpr double kStarvedMs = 10.0;  // 10 control periods
+
+// The same graph, the same 2 s: lockstep simulation (plant.dc_motor at 10 kHz, zero transport
+// delay) against realtime on the emulator (the same motor model, duty x 24 V, 4096-count encoder,
+// 1 kHz FEEDBACK). They differ by what a board adds: FEEDBACK is 0-1 ms old when the controller
+// reads it (the board's clock is not synchronised with the executor's), each frame spends 0.13 ms
+// (COMMAND) and 0.31 ms (FEEDBACK) on the 1 Mbaud line, the duty is quantised to 1e-4 (2.4 mV),
+// and the host's scheduling: a late tick holds the old duty longer. Emulator and runner run at
+// SCHED_FIFO (--fifo), as a hardware run should (only here and in the watchdog test: a SCHED_FIFO
+// emulator waking 3000 times a second made other processes' DDS discovery fail now and then, so
+// the other HIL tests run at normal priority with timeouts that do not depend on timing, and the
+// HIL tests run serially). Measured on the shared 2-core VM: the sim's
+// error peaks at 13.1 mrad during the 1 rad rise, a clean realtime run's (ticks <= 6 ms late) at
+// 13.5-16 mrad, and the trajectories stay within 1.5-9 mrad of each other. The strict bounds keep
+// a ~2x margin on that and catch a wrong gain scaling, unit, encoder resolution or sign.
+// Starvation: even at SCHED_FIFO, ticks sometimes start ~100 ms late on this VM (the pty's
+// delivery runs in kernel workers at normal priority; the recorder writes from the executor thread,
+// so dirty-page throttling may stall it too), and such a run deviates by 40-70 mrad. A run whose
+// report shows ticks > 10 ms late, or whose driver saw a FEEDBACK gap > 10 ms (board clock or
+// arrival), is retried (3 attempts); if every attempt was starved, only the loose bounds are checked.
+TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
+  const fs::path sim_dir = out_dir("tracking_sim");
+  Process sim({kBin, "run", kMotorPid, "--duration", "2", "--domain", "140", "--no-progress", "--record", sim_dir.string()});
+  ASSERT_EQ(sim.wait_exit(30000), 0) << sim.err();
+  auto sim_est = read_csv(sim_dir / "motor.estimate.csv");
+  auto ref = read_csv(sim_dir / "motor.reference.csv");
+  const double e_sim = max_tracking_error(sim_est, ref, 2.0);
+  const double q_end_sim = sim_est.rows.back()[static_cast<std::size_t>(sim_est.column("position.0"))];
+
+  double diff = 0, e_hw = 0, q_end_hw = 0, late_ms = 1e9;
+  std::string log;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    Emulator emu({"--fifo", "--motors", "1", "--counts-per-rev", "4096", "--seed", "3"});
+    ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+    const fs::path hw_dir = out_dir("tracking_hw");
+    Process hw(hw_run(kMotorPid, emu.path, 141, hw_dir.string(), 2.0,
+                      {"--fifo", "--record-topic", "/motor/estimate", "--set", "driver.feedback_timeout=2s"}));
+    ASSERT_EQ(hw.wait_exit(30000), 0) << hw.err() << emu.proc.err();
+    auto hw_est = read_csv(hw_dir / "motor.estimate.csv");
+    ASSERT_GT(hw_est.rows.size(), 1900u);
+    int compared = 0;
+    const double d = column_max_abs_diff(hw_est, sim_est, "position.0", 2.0, &compared);
+    EXPECT_GT(compared, 1900);
+    const auto gaps = feedback_gaps_ms(hw.err());
+    // Starvation of either end: late ticks (host), or FEEDBACK that paused (emulator or pty).
+    const double late = std::max({max_jitter_ms(hw.err()), gaps.first, gaps.second});
+    std::printf("attempt %d: max |q_hw - q_sim| = %.5f rad; max error sim %.5f rad, hw %.5f rad; worst stall %.1f ms\n",
+                attempt, d, e_sim, max_tracking_error(hw_est, ref, 2.0), late);
+    if (late < late_ms) {  // keep the least starved attempt
+      late_ms = late;
+      diff = d;
+      e_hw = max_tracking_error(hw_est, ref, 2.0);
+      q_end_hw = hw_est.rows.back()[static_cast<std::size_t>(hw_est.column("position.0"))];
+      log = hw.err();
+    }
+    emu.proc.signal(SIGTERM);
+    ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+    auto s = emu.stats("exit");
+    EXPECT_EQ(s["rx_crc_errors"], 0);  // the pty does not damage bytes
+    EXPECT_EQ(s["commands_rejected"], 0);
+    if (late >= 0 && late <= kStarvedMs) break;
+  }
+  ASSERT_GE(late_ms, 0) << "no realtime report in:\n" << log;
+  // Loose, always: the same trajectory (within 10 % of the 1 rad rise), settled on the target.
+  EXPECT_LT(diff, 0.1) << log;
+  EXPECT_GT(e_hw, 0.7 * e_sim) << "suspiciously better than the zero-delay simulation";
+  EXPECT_NEAR(q_end_hw, 1.0, 0.02);
+  if (late_ms <= kStarvedMs) {
+    // Strict, for a run the machine did not starve: within 2 % of the simulation at every
+    // millisecond, the same error to within 1.5x + 5 mrad, settled to 2 encoder counts.
+    EXPECT_LT(diff, 0.02) << log;
+    EXPECT_LT(e_hw, 1.5 * e_sim + 0.005) << log;
+    EXPECT_NEAR(q_end_hw, q_end_sim, 2 * 2 * M_PI / 4096);
+  } else {
+    std::printf("every attempt was starved (best: ticks up to %.1f ms late): strict bounds not checked\n", late_ms);
+  }
+}
+
+// The runner dies mid-jog (SIGKILL: no safe state, no last zero command). The board's watchdog
+// must zero the output within its 50 ms, and say so: in its log and in what it sends.
+TEST(Hil, WatchdogZeroesTheOutputsWhenTheRunnerIsKilled) {
+  Emulator emu({"--fifo", "--motors", "1", "--counts-per-rev", "2400"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  Process runner(hw_run(kJog, emu.path, 142, "", 30.0,
+                        {"--set", "jog.channels=1", "--set", "driver.channels=1", "--set", "estimator.channels=1",
+                         "--set", "jog.value=0.2", "--set", "jog.duration=0"}));
+  // The board logs its first valid command; after a few more the jog duty is certainly applied.
+  ASSERT_TRUE(emu.proc.wait_for_stderr("first command", 15000)) << emu.proc.err() << runner.err();
+  ASSERT_TRUE(runner.wait_for_stderr("running 'jog'", 15000)) << runner.err();
+  runner.signal(SIGKILL);
+  EXPECT_EQ(runner.wait_exit(10000), 128 + SIGKILL);
+  clean_dds_shm();
+
+  ASSERT_TRUE(emu.proc.wait_for_stderr("watchdog tripped", 5000)) << emu.proc.err();
+  std::smatch m;
+  const std::string log = emu.proc.err();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(no valid COMMAND for ([0-9.]+) ms \(timeout 50 ms.*ch0 was (-?\d+))")))
+      << log;
+  const double gap_ms = std::stod(m[1]);
+  EXPECT_EQ(std::stoi(m[2]), 2000) << "the jog duty 0.2 was applied when the runner died";
+  EXPECT_GE(gap_ms, 50.0);
+  // On the emulator's clock; a board's hardware timer is exact, the emulator wakes at SCHED_FIFO
+  // within a few ms on this VM. 2x the timeout still tells a working watchdog from a broken one.
+  EXPECT_LE(gap_ms, 100.0) << "the emulator woke late (starved machine?)";
+
+  // Ask the board itself: open the line the dead runner held, PING, and read what it streams.
+  servoflow::board::SerialPort port;
+  port.open(emu.path, 1000000);
+  std::uint8_t frame[servoflow::board::kMaxFrameSize];
+  const std::size_t n = servoflow::board::encode(servoflow::board::PingMsg{42}, frame, sizeof frame);
+  ASSERT_EQ(port.write(frame, n).size, n);
+  servoflow::board::FrameParser parser;
+  bool heartbeat = false, feedback = false;
+  const std::int64_t deadline = servoflow::test::mono_ms() + 3000;
+  while (!(heartbeat && feedback) && servoflow::test::mono_ms() < deadline) {
+    port.wait_readable(100);
+    std::uint8_t buf[512];
+    servoflow::board::IoResult r = port.read(buf, sizeof buf);
+    parser.feed(buf, r.size, [&](const servoflow::board::FrameView& f) {
+      servoflow::board::HeartbeatMsg h;
+      servoflow::board::FeedbackMsg fb;
+      if (decode(f, h) == servoflow::board::DecodeStatus::ok && h.token == 42) {
+        heartbeat = true;
+        EXPECT_TRUE(h.status & servoflow::board::status::kWatchdogTripped);
+        EXPECT_EQ(h.watchdog_trips, 1u);
+      } else if (decode(f, fb) == servoflow::board::DecodeStatus::ok) {
+        feedback = true;
+        EXPECT_EQ(fb.applied[0], 0);
+        EXPECT_TRUE(fb.status & servoflow::board::status::kWatchdogTripped);
+      }
+    });
+  }
+  EXPECT_TRUE(heartbeat);
+  EXPECT_TRUE(feedback);
+}
+
+// The board goes away mid-run: the run stops with exit 1 and an error naming the device; the
+// recording is complete and ends with the driver's zero.
+TEST(Hil, DisconnectStopsTheRunNamingTheDevice) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--disconnect-after", "1.0"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  const fs::path dir = out_dir("disconnect");
+  // A long feedback timeout: on a starved machine a stall must not end the run before the
+  // disconnect does.
+  Process runner(hw_run(kMotorPid, emu.path, 143, dir.string(), 10.0, {"--set", "driver.feedback_timeout=5s"}));
+  EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  EXPECT_EQ(emu.proc.wait_exit(5000), 0) << emu.proc.err();
+  EXPECT_NE(runner.err().find("board " + emu.path + " disconnected (read: "), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("last FEEDBACK"), std::string::npos) << runner.err();
+  expect_complete_recording(dir);
+  auto duty = read_csv(dir / "motor.duty.csv");
+  ASSERT_GT(duty.rows.size(), 200u);  // it ran for a while (the emulator's 1 s minus start-up)
+  EXPECT_LT(duty.rows.back()[0], 2.0);
+  EXPECT_EQ(duty.rows.back()[2], 0.0);
+}
+
+// The board hangs (no more FEEDBACK, nothing read): the driver's feedback timeout stops the run.
+TEST(Hil, FeedbackLossFaultsTheDriverWithWhatItLastHeard) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--stall-after", "0.8"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  Process runner(hw_run(kMotorPid, emu.path, 144, "", 10.0));
+  EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  EXPECT_NE(runner.err().find("board " + emu.path + ": no FEEDBACK for"), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("(feedback_timeout 100 ms); last FEEDBACK"), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("node 'driver' faulted"), std::string::npos) << runner.err();
+}
+
+// 2 % of the frames in each direction get a damaged byte: the run completes, both ends count
+// the damage, and no damaged frame is taken for a good one.
+TEST(Hil, CorruptionIsCountedAndTheRunCompletes) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--corrupt", "0.02", "--seed", "7"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  const fs::path dir = out_dir("corruption");
+  Process runner(hw_run(kMotorPid, emu.path, 145, dir.string(), 2.0,
+                        {"--set", "driver.feedback_timeout=2s", "--record-topic", "/motor/estimate"}));
+  ASSERT_EQ(runner.wait_exit(30000), 0) << runner.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  auto s = emu.stats("exit");
+  std::smatch m;
+  const std::string log = runner.err();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(host side: rx (\d+) frames .*?, (\d+) CRC errors, (\d+) header errors)")))
+      << log;
+  const double host_bad = std::stod(m[2]) + std::stod(m[3]);
+  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(board side: rx (\d+) frames, (\d+) CRC errors, (\d+) header errors)")))
+      << log;
+  const double board_bad = std::stod(m[2]) + std::stod(m[3]);
+  std::printf("corruption: injected h2b %g b2h %g; detected by the board %g, by the host %g\n", s["h2b_corrupted"],
+              s["b2h_corrupted"], board_bad, host_bad);
+  // ~2000 commands and ~2000 feedbacks at 2 %: about 40 damaged each way.
+  EXPECT_GE(s["h2b_corrupted"], 15);
+  EXPECT_GE(s["b2h_corrupted"], 15);
+  // A damaged sync byte is lost as garbage, not counted as a frame error (2 of ~15-31 bytes);
+  // everything else is caught by ~LEN or the CRC. Never more detections than injections.
+  EXPECT_LE(board_bad, s["h2b_corrupted"]);
+  EXPECT_GE(board_bad, 0.6 * s["h2b_corrupted"]);
+  EXPECT_GE(host_bad, 10);
+  EXPECT_LE(host_bad, s["b2h_corrupted"]);
+  EXPECT_TRUE(fs::exists(dir / "run.yaml"));
+  auto est = read_csv(dir / "motor.estimate.csv");
+  EXPECT_NEAR(est.rows.back()[static_cast<std::size_t>(est.column("position.0"))], 1.0, 0.05);
+}
+
+// A command outside the driver's limits never reaches the wire, and the run stops saying why.
+TEST(Hil, OutOfLimitsCommandIsRefusedBeforeTheWire) {
+  Emulator emu({"--motors", "6", "--model", "drum"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  Process runner(hw_run(kJog, emu.path, 146, "", 1.0, {"--set", "jog.channel=3", "--set", "jog.value=0.5"}));
+  EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  EXPECT_NE(runner.err().find("command 0.5 on channel 3 is outside the limits [-0.3, 0.3]; not sent"), std::string::npos)
+      << runner.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  EXPECT_EQ(emu.stats("exit")["max_duty"], 0) << emu.proc.err();
+}
+
+// Board configuration errors are graph errors: `servoflow check` reports them without hardware.
+TEST(Hil, BoardConfigurationErrorsAreFoundByCheck) {
+  for (const char* name : {"board_channel_mismatch.yaml", "board_baud_and_limits.yaml"}) {
+    const std::string file = std::string(SERVOFLOW_SOURCE_DIR) + "/tests/hil/graphs/" + name;
+    Process check({kBin, "check", file});
+    EXPECT_EQ(check.wait_exit(20000), 1) << check.err();
+    std::istringstream text(slurp(file));
+    int expectations = 0;
+    for (std::string line; std::getline(text, line);)
+      if (line.rfind("# expect: ", 0) == 0) {
+        ++expectations;
+        EXPECT_NE(check.err().find(line.substr(10)), std::string::npos) << "missing: " << line << "\nin:\n" << check.err();
+      }
+    EXPECT_GT(expectations, 0);
+  }
+}
+
+// A board graph forced into lockstep would command a real motor as fast as the CPU allows.
+TEST(Hil, LockstepOnABoardIsRefused) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  auto args = hw_run(kMotorPid, emu.path, 148, "", 5.0);
+  args[std::find(args.begin(), args.end(), "realtime") - args.begin()] = "lockstep";
+  Process runner(args);
+  EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  EXPECT_NE(runner.err().find("runs faster than real time"), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("needs clock.mode realtime"), std::string::npos) << runner.err();
+}
+
+// Jog: 15 % duty on channel 3 of a six-drum board for 0.5 s winds drum 3 and no other; the load
+// cells, calibrated by the estimator, read each cable's tension.
+TEST(Hil, JogMovesOnlyTheJoggedChannel) {
+  Emulator emu({"--motors", "6", "--model", "drum"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  const fs::path dir = out_dir("jog");
+  Process runner(hw_run(kJog, emu.path, 147, dir.string(), 1.0,
+                        {"--set", "jog.channel=3", "--set", "jog.value=0.15", "--set", "jog.duration=0.5", "--set",
+                         "driver.feedback_timeout=2s", "--set", "estimator.load_cells=6", "--set",
+                         "estimator.load_cell_scale=[0.001, 0.001, 0.001, 0.001, 0.001, 0.001]"}));
+  ASSERT_EQ(runner.wait_exit(20000), 0) << runner.err();
+  auto sensors = read_csv(dir / "jog.sensors.csv");
+  ASSERT_FALSE(sensors.rows.empty());
+  const auto& last = sensors.rows.back();
+  for (int i = 0; i < 6; ++i) {
+    const double counts = last[static_cast<std::size_t>(sensors.column("encoder_counts." + std::to_string(i)))];
+    if (i == 3)
+      EXPECT_GT(counts, 50) << "drum 3 did not wind";
+    else
+      EXPECT_EQ(counts, 0) << "drum " << i << " moved";
+  }
+  // Load cells: each cable holds the emulator's 0.3 kg (9.81 m/s^2), read at 0.001 N per count.
+  for (int j = 0; j < 6; ++j)
+    EXPECT_NEAR(last[static_cast<std::size_t>(sensors.column("load_cells." + std::to_string(j)))], 0.3 * 9.81, 0.002)
+        << "load cell " << j;
+  auto applied = read_csv(dir / "jog.applied.csv");
+  double peak = 0;
+  for (const auto& r : applied.rows) peak = std::max(peak, r[static_cast<std::size_t>(applied.column("value.3"))]);
+  EXPECT_DOUBLE_EQ(peak, 0.15);
+  EXPECT_EQ(applied.rows.back()[static_cast<std::size_t>(applied.column("value.3"))], 0.0);
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  EXPECT_EQ(emu.stats("exit")["max_duty"], 1500);
+}
+
+}  // namespace
