@@ -20,38 +20,39 @@
 #include <thread>
 
 #include "diagnostics.hpp"
+#include "monitor_internal.hpp"
 #include "recorder.hpp"
 #include "servoflow/runner.hpp"
 #include "transport.hpp"
 
 namespace servoflow {
 
-namespace {
+namespace monitor {
 
+namespace {
 std::atomic<int> g_stop{0};
 extern "C" void on_monitor_signal(int s) { g_stop.store(s); }
+}  // namespace
 
-struct SignalScope {
+struct SignalScope::Saved {
   struct sigaction old_int {}, old_term {};
-  SignalScope() {
-    g_stop.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = on_monitor_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalScope() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
 };
 
-std::int64_t realtime_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+SignalScope::SignalScope() : saved_(std::make_unique<Saved>()) {
+  g_stop.store(0);
+  struct sigaction sa {};
+  sa.sa_handler = on_monitor_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &saved_->old_int);
+  sigaction(SIGTERM, &sa, &saved_->old_term);
 }
+
+SignalScope::~SignalScope() {
+  sigaction(SIGINT, &saved_->old_int, nullptr);
+  sigaction(SIGTERM, &saved_->old_term, nullptr);
+}
+
+bool stop_requested() { return g_stop.load() != 0; }
 
 std::unique_ptr<SlotBase> make_slot(MessageType t) {
   switch (t) {
@@ -63,7 +64,6 @@ std::unique_ptr<SlotBase> make_slot(MessageType t) {
   return nullptr;
 }
 
-// Sizes of the vectors in a received sample (for field names).
 void sizes_of(MessageType t, const SlotBase& s, int& size, int& aux) {
   aux = 0;
   switch (t) {
@@ -79,13 +79,31 @@ void sizes_of(MessageType t, const SlotBase& s, int& size, int& aux) {
   }
 }
 
+QosSpec observer_qos() {
+  QosSpec q;
+  q.reliable = false;
+  q.depth = 1000;
+  return q;
+}
+
+}  // namespace monitor
+
+namespace {
+
+using monitor::make_slot;
+using monitor::observer_qos;
+using monitor::SignalScope;
+using monitor::sizes_of;
+
+bool stopping() { return monitor::stop_requested(); }
+
 // Waits for the writer of `topic` and returns its message type; prints an error and returns
 // false when none shows up (listing the topics that do exist).
 bool find_topic_type(Transport& t, const std::string& topic, double wait_s, MessageType& type) {
   const std::string dds = Transport::dds_topic_name(topic);
   auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   std::set<std::string> seen;
-  while (!g_stop.load()) {
+  while (!stopping()) {
     for (const auto& e : t.discovered()) {
       if (!e.writer) continue;
       std::string g = Transport::graph_topic_name(e.topic);
@@ -106,13 +124,6 @@ bool find_topic_type(Transport& t, const std::string& topic, double wait_s, Mess
   std::fprintf(stderr, "error: no writer of %s found on this domain within %.1f s; %s\n", topic.c_str(), wait_s,
                valid_list(topic, names).c_str());
   return false;
-}
-
-QosSpec observer_qos() {
-  QosSpec q;
-  q.reliable = false;
-  q.depth = 1000;
-  return q;
 }
 
 }  // namespace
@@ -146,7 +157,7 @@ int print_topics(const MonitorOptions& opt, double measure_s) {
   }
   auto start = std::chrono::steady_clock::now();
   auto until = start + std::chrono::duration<double>(measure_s);
-  while (std::chrono::steady_clock::now() < until && !g_stop.load()) {
+  while (std::chrono::steady_clock::now() < until && !stopping()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     for (auto& [name, r] : rows)
       if (r.reader)
@@ -182,7 +193,7 @@ int echo_topic(const EchoOptions& opt) {
   long printed = 0;
   SampleMeta meta;
   std::string line;
-  while (!g_stop.load() && (opt.count < 0 || printed < opt.count)) {
+  while (!stopping() && (opt.count < 0 || printed < opt.count)) {
     if (!reader->wait(std::chrono::milliseconds(200))) continue;
     while (reader->take_next(*slot, &meta) && (opt.count < 0 || printed < opt.count)) {
       if (names.empty()) {
@@ -250,7 +261,7 @@ int hz_topic(const HzOptions& opt) {
   std::int64_t last_receive = 0;
   std::uint64_t last_seq = 0, gaps = 0;
   auto window_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(opt.window_s);
-  while (!g_stop.load()) {
+  while (!stopping()) {
     reader->wait(std::chrono::milliseconds(50));
     while (reader->take_next(*slot, &meta)) {
       if (last_receive) periods.push_back((meta.receive_ns - last_receive) * 1e-9);
@@ -334,7 +345,7 @@ int record_topics(const RecordOptions& opt) {
   std::fprintf(stderr, "recording %zu topic(s) to %s (Ctrl-C to stop)\n", streams.size(), opt.out_dir.c_str());
   auto until = opt.duration_s < 0 ? std::chrono::steady_clock::time_point::max()
                                   : std::chrono::steady_clock::now() + std::chrono::duration<double>(opt.duration_s);
-  while (!g_stop.load() && std::chrono::steady_clock::now() < until) {
+  while (!stopping() && std::chrono::steady_clock::now() < until) {
     bool any = false;
     for (auto& s : streams) {
       while (s.reader->take_next(*s.slot)) {

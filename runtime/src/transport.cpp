@@ -180,7 +180,9 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
   }
 
   void on_data_available(fdds::DataReader* r) override {
-    typename WireOf<T>::type wire;
+    // One wire object per thread, reused: fastddsgen's constructors (with -typeobject) register
+    // every type object again, which cost an observer more than the rest of the receive path.
+    static thread_local typename WireOf<T>::type wire;
     fdds::SampleInfo info;
     while (r->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;

@@ -1,0 +1,34 @@
+#pragma once
+// What the monitoring tools share (monitor.cpp: topics/echo/hz/record; view_server.cpp: view):
+// SIGINT/SIGTERM handling, the best-effort observer QoS, and sample slots for a message type that
+// was found by discovery.
+
+#include <memory>
+
+#include "graph_spec.hpp"
+#include "servoflow/messages.hpp"
+#include "servoflow/ports.hpp"
+
+namespace servoflow::monitor {
+
+// While alive, SIGINT and SIGTERM set a flag (stop_requested()) instead of killing the process.
+class SignalScope {
+ public:
+  SignalScope();
+  ~SignalScope();
+  SignalScope(const SignalScope&) = delete;
+  SignalScope& operator=(const SignalScope&) = delete;
+
+ private:
+  struct Saved;
+  std::unique_ptr<Saved> saved_;
+};
+bool stop_requested();
+
+// Best-effort, a deep queue: an observer never slows a reliable writer down with acknowledgements.
+QosSpec observer_qos();
+std::unique_ptr<SlotBase> make_slot(MessageType t);
+// Sizes of the vectors in a received sample (for field names).
+void sizes_of(MessageType t, const SlotBase& s, int& size, int& aux);
+
+}  // namespace servoflow::monitor
