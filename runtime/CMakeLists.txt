@@ -52,8 +52,11 @@ target_include_directories(servoflow_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(servoflow_runtime
   PUBLIC servoflow_sdk
-  PRIVATE servoflow_msgs yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE servoflow_msgs yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads PkgConfig::HTTPLIB
+          ${CMAKE_DL_LIBS})
 target_compile_definitions(servoflow_runtime PRIVATE
   SERVOFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
-  SERVOFLOW_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/servoflow/plugins")
+  SERVOFLOW_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/servoflow/plugins"
+  SERVOFLOW_BUILD_VIEW_DIR="${SERVOFLOW_VIEW_BUILD_DIR}"
+  SERVOFLOW_INSTALL_VIEW_DIR="${CMAKE_INSTALL_PREFIX}/share/servoflow/view")
 add_library(servoflow::runtime ALIAS servoflow_runtime)

@@ -13,7 +13,12 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
   gnuplot-nox
+  libcpp-httplib-dev   # servoflow view's web server
+  chromium             # servoflow view's test drives it headless
 )
+# npm installs the view's plot library (uPlot) into the build tree. A machine that already has
+# Node.js with npm (from elsewhere than Debian) keeps it; Debian's npm would conflict with it.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -111,6 +111,16 @@ int main(int argc, char** argv) {
   record_cmd->add_option("--out,-o", rec.out_dir, "output folder")->required();
   record_cmd->add_option("--duration", rec.duration_s, "stop after this many seconds (default: Ctrl-C)");
 
+  servoflow::ViewOptions view;
+  auto* view_cmd = app.add_subcommand("view", "web page on this machine: the graphs on a domain and live plots of topics");
+  add_domain(view_cmd, view);
+  view_cmd->add_option("--port", view.port, "HTTP port (0: any free one; the URL is printed)")->check(CLI::Range(0, 65535));
+  view_cmd->add_option("--bind", view.bind, "listen address (default loopback only: the page has no authentication)");
+  view_cmd->add_option("--window", view.window_s, "seconds kept per topic and plotted")->check(CLI::Range(0.1, 3600.0));
+  view_cmd->add_option("--watch", view.watch, "topics not plotted are read: survey (1 s in 10: rates, nodes), all, plotted (never)")
+      ->check(CLI::IsMember({"survey", "all", "plotted"}));
+  view_cmd->add_option("--assets", view.assets_dir, "folder with index.html, view.js and uPlot (default: build or install tree)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -136,6 +146,7 @@ int main(int argc, char** argv) {
   if (*topics_cmd) return servoflow::print_topics(topics, measure_s);
   if (*echo_cmd) return servoflow::echo_topic(echo);
   if (*hz_cmd) return servoflow::hz_topic(hz);
+  if (*view_cmd) return servoflow::view_graphs(view);
   if (*record_cmd) {
     if (rec.topics.empty() == !rec.all) {
       std::fprintf(stderr, "record: give topics or --all (not both)\n");

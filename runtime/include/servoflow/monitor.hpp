@@ -1,7 +1,8 @@
 #pragma once
 // Monitoring tools: watch any servoflow graph on a DDS domain from another process, without
 // compiling anything per topic (the message type is found by discovery). Used by the CLI's
-// topics, echo, hz and record commands. Each function prints to stdout and returns an exit code.
+// topics, echo, hz, record and view commands. Each function prints to stdout (view: serves a web
+// page) and returns an exit code.
 
 #include <string>
 #include <vector>
@@ -39,5 +40,20 @@ struct RecordOptions : MonitorOptions {
   std::string command_line;
 };
 int record_topics(const RecordOptions& opt);
+
+// A web page on this machine: the graphs on the domain (participants, nodes, topics with type,
+// measured rate and state) and live plots of chosen topic fields over a sliding window. The
+// server keeps one bounded ring per topic (best-effort readers; at most ~2 MB each) and sends the
+// browser at most max_points points per window. Runs until SIGINT/SIGTERM.
+struct ViewOptions : MonitorOptions {
+  int port = 8080;                 // 0: any free port (the URL is printed on stderr)
+  std::string bind = "127.0.0.1";  // loopback by default: the page has no authentication
+  double window_s = 10.0;          // history kept per topic, and the plots' time span
+  // Topics a page plots are always read. The others: "survey" = 1 s out of every 10 s (rates,
+  // writer nodes, liveness at a tenth of the cost), "all" = always, "plotted" = never.
+  std::string watch = "survey";
+  std::string assets_dir;          // page and uPlot; "" = $SERVOFLOW_VIEW_DIR, build tree, install tree
+};
+int view_graphs(const ViewOptions& opt);
 
 }  // namespace servoflow
