@@ -74,7 +74,6 @@ constexpr std::uint64_t kMaxBatch = 5000;        // samples per topic per drain 
 constexpr int kDefaultMaxPoints = 2000;
 constexpr int kMaxMaxPoints = 20000;
 constexpr int kMaxWaitMs = 10000;
-constexpr int kViewNice = 10;
 constexpr const char* kParticipant = "servoflow/monitor/view";
 
 // The last part of one topic's samples: stamps and all flattened fields, in a fixed-size ring.
@@ -163,10 +162,11 @@ struct TopicWatch {
   bool subscribed = false;          // reader exists (mirrors `reader` for the HTTP threads)
   std::string source;               // the writer's node name, from the sample header
   std::uint64_t received = 0, lost = 0, restarts = 0;
-  // Rate: samples over the span of their receive times within one rate period, so a reader
-  // that matched late in the period (a survey) still measures the right rate.
+  // Rate: the writer's sequence numbers over the span of their receive times within one rate
+  // period, so neither a reader that matched late in the period (a survey) nor samples this
+  // observer lost bias it.
   double rate_hz = -1;  // < 0: not measured yet
-  std::uint64_t rate_count = 0;
+  std::uint64_t rate_count = 0, rate_first_seq = 0, rate_last_seq = 0;
   std::int64_t rate_first_ns = 0, rate_last_ns = 0;
   Clock::time_point rate_since{}, rate_at{}, last_receive{}, last_request{};
   std::string error;
@@ -385,6 +385,7 @@ bool ViewServer::drain(TopicWatch& w) {
   std::size_t nfields = w.nfields;
   std::uint64_t received = 0, lost = 0;
   std::int64_t first_receive_ns = 0;
+  std::uint64_t first_seq = 0;
   SampleMeta meta;
   // Bounded per pass, so a flood on one topic cannot starve the others.
   while (received < kMaxBatch && w.reader->take_next(*w.slot, &meta)) {
@@ -408,7 +409,10 @@ bool ViewServer::drain(TopicWatch& w) {
     if (gap) lost += w.slot->seq - w.last_seq - 1;
     w.batch_gaps.push_back(gap);
     w.last_seq = w.slot->seq;
-    if (first_receive_ns == 0) first_receive_ns = meta.receive_ns;
+    if (first_receive_ns == 0) {
+      first_receive_ns = meta.receive_ns;
+      first_seq = w.slot->seq;
+    }
     ++received;
   }
   if (received == 0) return false;
@@ -420,8 +424,12 @@ bool ViewServer::drain(TopicWatch& w) {
   w.received += received;
   w.lost += lost;
   w.rate_count += received;
-  if (w.rate_first_ns == 0) w.rate_first_ns = first_receive_ns;
+  if (w.rate_first_ns == 0 || first_seq < w.rate_first_seq) {  // (a restarted writer starts again)
+    w.rate_first_ns = first_receive_ns;
+    w.rate_first_seq = first_seq;
+  }
   w.rate_last_ns = meta.receive_ns;
+  w.rate_last_seq = w.last_seq;
   w.last_receive = Clock::now();
   w.source = meta.source;
   return true;
@@ -447,8 +455,8 @@ void ViewServer::drain_loop() {
       std::lock_guard<std::mutex> lock(mutex_);
       for (TopicWatch* w : all) {
         if (seconds_since(w->rate_since, now) < kRatePeriodS) continue;
-        if (w->rate_count >= 2 && w->rate_last_ns > w->rate_first_ns) {
-          w->rate_hz = static_cast<double>(w->rate_count - 1) /
+        if (w->rate_count >= 2 && w->rate_last_ns > w->rate_first_ns && w->rate_last_seq > w->rate_first_seq) {
+          w->rate_hz = static_cast<double>(w->rate_last_seq - w->rate_first_seq) /
                        (static_cast<double>(w->rate_last_ns - w->rate_first_ns) * 1e-9);
           w->rate_at = now;
         } else if (w->subscribed && w->received && seconds_since(w->last_receive, now) > kRatePeriodS) {
@@ -457,6 +465,7 @@ void ViewServer::drain_loop() {
         }
         w->rate_count = 0;
         w->rate_first_ns = w->rate_last_ns = 0;
+        w->rate_first_seq = w->rate_last_seq = 0;
         w->rate_since = now;
       }
     }
@@ -719,15 +728,23 @@ std::string ViewServer::data_json(const httplib::Request& req) {
     out += ",\"next\":" + std::to_string(head);
     out += std::string(",\"reset\":") + (reset ? "true" : "false");
     // Decimation on a fixed time grid: the first sample of each bucket, so successive polls pick
-    // the same points and the page never sees more than max_points per window (plus gap markers
-    // and the sample after each, so the line breaks where samples were lost).
+    // the same points and the page never sees more than max_points per window; plus, in a bucket
+    // where samples were lost, its first gap marker, so the line breaks there (at most twice
+    // max_points in all).
     auto bucket = [&](std::uint64_t i) {
       std::int64_t s = r.stamp(i);
       return s >= 0 ? s / bucket_ns : (s - bucket_ns + 1) / bucket_ns;
     };
+    // Whether i depends only on the ring, not on where this poll started: polls agree.
+    auto earlier_gap_in_bucket = [&](std::uint64_t i) {
+      const std::int64_t b = bucket(i);
+      for (std::uint64_t j = i; j > first && bucket(j - 1) == b; --j)
+        if (r.is_gap(j - 1)) return true;
+      return false;
+    };
     std::vector<std::uint64_t> pick;
     for (std::uint64_t i = start; i < head; ++i)
-      if (i == first || bucket(i) != bucket(i - 1) || r.is_gap(i) || r.is_gap(i - 1)) pick.push_back(i);
+      if (i == first || bucket(i) != bucket(i - 1) || (r.is_gap(i) && !earlier_gap_in_bucket(i))) pick.push_back(i);
     out += ",\"t\":[";
     for (std::size_t k = 0; k < pick.size(); ++k) {
       if (k) out += ',';
@@ -761,10 +778,10 @@ int view_graphs(const ViewOptions& opt) {
     return kExitError;
   }
   // The view yields the CPU to the graph it watches: every thread made from here on (DDS
-  // receive threads, the drain thread, the HTTP pool) inherits nice 10.
+  // receive threads, the drain thread, the HTTP pool) inherits the nice value.
   errno = 0;
   int nice_now = getpriority(PRIO_PROCESS, 0);
-  if (errno == 0 && nice_now < kViewNice) setpriority(PRIO_PROCESS, 0, kViewNice);
+  if (errno == 0 && nice_now < opt.nice) setpriority(PRIO_PROCESS, 0, opt.nice);
   monitor::SignalScope signals;
   ViewServer view(opt);
   httplib::Server http;

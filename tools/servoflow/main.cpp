@@ -119,6 +119,8 @@ int main(int argc, char** argv) {
   view_cmd->add_option("--window", view.window_s, "seconds kept per topic and plotted")->check(CLI::Range(0.1, 3600.0));
   view_cmd->add_option("--watch", view.watch, "topics not plotted are read: survey (1 s in 10: rates, nodes), all, plotted (never)")
       ->check(CLI::IsMember({"survey", "all", "plotted"}));
+  view_cmd->add_option("--nice", view.nice, "run at this nice value, so the graph's loop gets the CPU first")
+      ->check(CLI::Range(0, 19));
   view_cmd->add_option("--assets", view.assets_dir, "folder with index.html, view.js and uPlot (default: build or install tree)");
 
   try {

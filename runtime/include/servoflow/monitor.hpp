@@ -52,6 +52,7 @@ struct ViewOptions : MonitorOptions {
   // Topics a page plots are always read. The others: "survey" = 1 s out of every 10 s (rates,
   // writer nodes, liveness at a tenth of the cost), "all" = always, "plotted" = never.
   std::string watch = "survey";
+  int nice = 10;                   // the view's CPU priority below the graph's (0 = the same)
   std::string assets_dir;          // page and uPlot; "" = $SERVOFLOW_VIEW_DIR, build tree, install tree
 };
 int view_graphs(const ViewOptions& opt);
