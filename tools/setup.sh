@@ -14,7 +14,12 @@ packages=(
   liborocos-kdl-dev
   gnuplot-nox   # plots (servoflow plot / experiment): its pngcairo and svg terminals work headless
   clang libclang-rt-14-dev   # the board protocol fuzz target (libFuzzer)
+  libcpp-httplib-dev   # servoflow view's web server
+  chromium             # servoflow view's test drives it headless
 )
+# npm installs the view's plot library (uPlot) into the build tree. A machine that already has
+# Node.js with npm (from elsewhere than Debian) keeps it; Debian's npm would conflict with it.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
