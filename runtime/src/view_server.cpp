@@ -28,6 +28,7 @@
 // An optional long poll (wait_ms) answers as soon as new data is there (used by tests and curl).
 
 #include <sys/resource.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <atomic>
@@ -796,6 +797,12 @@ int view_graphs(const ViewOptions& opt) {
   http.Get("/api/data", [&](const httplib::Request& req, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     res.set_content(view.data_json(req), "application/json");
+  });
+  // SO_REUSEADDR only: cpp-httplib's default adds SO_REUSEPORT, with which a second view on the
+  // same port would bind too and silently share the connections.
+  http.set_socket_options([](int sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
   int port = opt.port;
   if (port == 0) port = http.bind_to_any_port(opt.bind);
