@@ -1,6 +1,6 @@
 add_subdirectory(unit)
 if(NOT SERVOFLOW_COMPONENTS_ONLY)
-  foreach(dir runtime plugins graphs)
+  foreach(dir runtime plugins graphs view)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

@@ -2,11 +2,13 @@
 // Helpers for runtime tests: CSV reading and running the servoflow binary as a child process.
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -48,28 +50,18 @@ inline std::string slurp(const std::filesystem::path& file) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// A child process running `servoflow ARGS...`, its stderr on a pipe.
+// A child process running `servoflow ARGS...` (or another program), its stderr on a pipe.
 class Child {
  public:
   // stdout goes to `stdout_file` when given (read it after wait()), else it is inherited.
   explicit Child(const std::vector<std::string>& args, const std::string& stdout_file = "") {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
-    posix_spawn_file_actions_addclose(&fa, fds[0]);
-    if (!stdout_file.empty())
-      posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<std::string> all{SERVOFLOW_BINARY};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn(&pid_, SERVOFLOW_BINARY, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    close(fds[1]);
-    err_fd_ = fds[0];
+    spawn(SERVOFLOW_BINARY, args, stdout_file);
+  }
+  struct Program {
+    std::string path;
+  };
+  Child(const Program& program, const std::vector<std::string>& args, const std::string& stdout_file = "") {
+    spawn(program.path, args, stdout_file);
   }
   ~Child() {
     if (pid_ > 0 && !waited_) {
@@ -88,17 +80,57 @@ class Child {
     }
     return true;
   }
-  void signal(int s) { kill(pid_, s); }
+  void signal(int s) {
+    if (pid_ > 0 && !waited_) kill(pid_, s);
+  }
   int wait() {
     wait_for("\x01never\x01");  // drain stderr to EOF
+    if (pid_ <= 0) return 127;  // could not be started
     int status = 0;
     waitpid(pid_, &status, 0);
     waited_ = true;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
+  // wait(), but a child that has not closed stderr within `timeout` is killed (returns 128 + 9).
+  int wait(std::chrono::milliseconds timeout) {
+    auto until = std::chrono::steady_clock::now() + timeout;
+    char buf[512];
+    while (err_fd_ >= 0) {
+      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      pollfd p{err_fd_, POLLIN, 0};
+      if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) == 0) {
+        signal(SIGKILL);
+        break;
+      }
+      ssize_t n = read(err_fd_, buf, sizeof buf);
+      if (n <= 0) break;
+      err_.append(buf, static_cast<std::size_t>(n));
+    }
+    return wait();
+  }
   const std::string& err() const { return err_; }
 
  private:
+  void spawn(const std::string& program, const std::vector<std::string>& args, const std::string& stdout_file) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
+    posix_spawn_file_actions_addclose(&fa, fds[0]);
+    if (!stdout_file.empty())
+      posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<std::string> all{program};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, program.c_str(), &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
+    close(fds[1]);
+    err_fd_ = fds[0];
+  }
+
   pid_t pid_ = -1;
   int err_fd_ = -1;
   bool waited_ = false;
