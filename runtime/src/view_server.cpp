@@ -163,9 +163,9 @@ struct TopicWatch {
   bool subscribed = false;          // reader exists (mirrors `reader` for the HTTP threads)
   std::string source;               // the writer's node name, from the sample header
   std::uint64_t received = 0, lost = 0, restarts = 0;
-  // Rate: the writer's sequence numbers over the span of their receive times within one rate
-  // period, so neither a reader that matched late in the period (a survey) nor samples this
-  // observer lost bias it.
+  // Rate: the writer's sequence numbers over the span of the writer's publish times within one
+  // rate period, so neither a reader that matched late in the period (a survey), nor samples this
+  // observer lost, nor samples it received in a burst after being descheduled bias it.
   double rate_hz = -1;  // < 0: not measured yet
   std::uint64_t rate_count = 0, rate_first_seq = 0, rate_last_seq = 0;
   std::int64_t rate_first_ns = 0, rate_last_ns = 0;
@@ -385,7 +385,7 @@ bool ViewServer::drain(TopicWatch& w) {
   w.batch_gaps.clear();
   std::size_t nfields = w.nfields;
   std::uint64_t received = 0, lost = 0;
-  std::int64_t first_receive_ns = 0;
+  std::int64_t first_publish_ns = 0;
   std::uint64_t first_seq = 0;
   SampleMeta meta;
   // Bounded per pass, so a flood on one topic cannot starve the others.
@@ -410,8 +410,8 @@ bool ViewServer::drain(TopicWatch& w) {
     if (gap) lost += w.slot->seq - w.last_seq - 1;
     w.batch_gaps.push_back(gap);
     w.last_seq = w.slot->seq;
-    if (first_receive_ns == 0) {
-      first_receive_ns = meta.receive_ns;
+    if (first_publish_ns == 0) {
+      first_publish_ns = meta.publish_ns;
       first_seq = w.slot->seq;
     }
     ++received;
@@ -426,10 +426,10 @@ bool ViewServer::drain(TopicWatch& w) {
   w.lost += lost;
   w.rate_count += received;
   if (w.rate_first_ns == 0 || first_seq < w.rate_first_seq) {  // (a restarted writer starts again)
-    w.rate_first_ns = first_receive_ns;
+    w.rate_first_ns = first_publish_ns;
     w.rate_first_seq = first_seq;
   }
-  w.rate_last_ns = meta.receive_ns;
+  w.rate_last_ns = meta.publish_ns;
   w.rate_last_seq = w.last_seq;
   w.last_receive = Clock::now();
   w.source = meta.source;

@@ -9,5 +9,5 @@ target_compile_definitions(test_view PRIVATE SERVOFLOW_SOURCE_DIR="${PROJECT_SOU
                            SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 add_dependencies(test_view servoflow servoflow_view_assets)
 gtest_discover_tests(test_view
-  PROPERTIES LABELS view RUN_SERIAL TRUE TIMEOUT 180
+  PROPERTIES LABELS view RUN_SERIAL TRUE TIMEOUT 300
   DISCOVERY_TIMEOUT 60)

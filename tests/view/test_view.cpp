@@ -96,12 +96,29 @@ struct Fixture {
 // headless Chromium with a fresh profile; `extra` chooses --dump-dom or --screenshot.
 std::vector<std::string> chromium_args(const fs::path& profile, const std::vector<std::string>& extra,
                                        const std::string& url) {
+  // --run-all-compositor-stages-before-draw: without it a --screenshot under a virtual-time
+  // budget sometimes never finished here (1 run in 3).
   std::vector<std::string> a{"--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                              "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                             "--hide-scrollbars", "--window-size=1280,1150", "--user-data-dir=" + profile.string()};
+                             "--hide-scrollbars", "--window-size=1280,1150", "--run-all-compositor-stages-before-draw",
+                             "--virtual-time-budget=4000", "--user-data-dir=" + profile.string()};
   a.insert(a.end(), extra.begin(), extra.end());
   a.push_back(url);
   return a;
+}
+
+// Runs headless Chromium; one that has not finished within a minute is killed and started once
+// more (a hung browser is not what this test is about; a second hang fails the test).
+int run_chromium(const std::string& chromium, const fs::path& profile, const std::vector<std::string>& extra,
+                 const std::string& url, const std::string& stdout_file, std::string& log) {
+  int rc = -1;
+  for (int attempt = 0; attempt < 2 && rc != 0; ++attempt) {
+    fs::remove_all(profile);
+    Child c(Child::Program{chromium}, chromium_args(profile, extra, url), stdout_file);
+    rc = c.wait(std::chrono::seconds(60));
+    log += "attempt " + std::to_string(attempt + 1) + ": exit " + std::to_string(rc) + "\n" + c.err();
+  }
+  return rc;
 }
 
 TEST(View, PagePlotsTheSamplesOfARunningGraph) {
@@ -110,11 +127,11 @@ TEST(View, PagePlotsTheSamplesOfARunningGraph) {
                                     "install it with tools/setup.sh (apt-get install chromium)";
   Fixture f;
 
-  Child graph({"run", kGraph, "--mode", "realtime", "--duration", "20", "--domain", kDomain, "--no-progress",
+  Child graph({"run", kGraph, "--mode", "realtime", "--duration", "60", "--domain", kDomain, "--no-progress",
                "--record", (f.tmp / "run").string(), "--record-topic", kTopic});
   ASSERT_TRUE(graph.wait_for("running 'motor_pid'")) << graph.err();
 
-  Child view({"view", "--domain", kDomain, "--port", "0", "--window", "5"});
+  Child view({"view", "--domain", kDomain, "--port", "0", "--window", "30"});  // the move at 0.5-1.5 s stays in view
   ASSERT_TRUE(view.wait_for("Ctrl-C to stop)")) << view.err();
   std::smatch m;
   std::string banner = view.err();
@@ -143,7 +160,7 @@ TEST(View, PagePlotsTheSamplesOfARunningGraph) {
   std::vector<double> td = json_array(dec->body, "t");
   ASSERT_FALSE(td.empty());
   EXPECT_LE(td.size(), 2 * 50u + 2) << dec->body.substr(0, 300);  // twice where samples were lost
-  EXPECT_LE(td.back() - td.front(), 5.0 + 1e-9);
+  EXPECT_LE(td.back() - td.front(), 30.0 + 1e-9);
   for (std::size_t i = 1; i < td.size(); ++i) EXPECT_GT(td[i], td[i - 1]);
 
   // Every topic of motor_pid: its writer node (from the samples' headers; a long poll returns
@@ -175,11 +192,8 @@ TEST(View, PagePlotsTheSamplesOfARunningGraph) {
   // The browser: the page must have received and plotted samples of both fields.
   const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/?topics=" + kTopic +
                           "&fields=position.0,velocity.0";
-  {
-    Child dom(Child::Program{chromium}, chromium_args(f.tmp / "profile1", {"--dump-dom", "--virtual-time-budget=4000"}, url),
-              (f.tmp / "dom.html").string());
-    ASSERT_EQ(dom.wait(std::chrono::seconds(60)), 0) << dom.err();
-  }
+  std::string log;
+  ASSERT_EQ(run_chromium(chromium, f.tmp / "profile1", {"--dump-dom"}, url, (f.tmp / "dom.html").string(), log), 0) << log;
   std::string html = slurp(f.tmp / "dom.html");
   fs::copy_file(f.tmp / "dom.html", f.out / "view_dom.html", fs::copy_options::overwrite_existing);
   ASSERT_TRUE(std::regex_search(html, m, std::regex("id=\"status\"[^>]*data-samples=\"([0-9]+)\""))) << html.substr(0, 2000);
@@ -193,11 +207,7 @@ TEST(View, PagePlotsTheSamplesOfARunningGraph) {
 
   const fs::path png = f.out / "view.png";
   fs::remove(png);
-  {
-    Child shot(Child::Program{chromium},
-               chromium_args(f.tmp / "profile2", {"--screenshot=" + png.string(), "--virtual-time-budget=4000"}, url));
-    ASSERT_EQ(shot.wait(std::chrono::seconds(60)), 0) << shot.err();
-  }
+  ASSERT_EQ(run_chromium(chromium, f.tmp / "profile2", {"--screenshot=" + png.string()}, url, "", log), 0) << log;
   ASSERT_TRUE(fs::exists(png)) << "no screenshot";
   EXPECT_GT(fs::file_size(png), 20000u) << "screenshot looks empty";
 

@@ -104,7 +104,12 @@
       scales: {
         x: {
           time: false,
-          range: (u, min, max) => (max == null ? [0, view.windowS] : [max - view.windowS, max]),
+          // A sliding window of fixed span; it starts at 0 while a run's first window fills.
+          range: (u, min, max) => {
+            if (max == null) return [0, view.windowS];
+            const lo = max - view.windowS;
+            return [min != null && min >= 0 && lo < 0 ? 0 : lo, max];
+          },
         },
       },
       series: [{ label: "t (s)", value: (u, v) => (v == null ? "-" : v.toFixed(3)) }].concat(
