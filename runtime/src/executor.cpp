@@ -2,6 +2,7 @@
 // in the global schedule, in lockstep (simulated time) or realtime (wall clock, absolute deadlines).
 
 #include <pthread.h>
+#include <sys/prctl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -408,6 +409,9 @@ RunReport Executor::run() {
   // Only now, with the participant's threads already started: threads inherit the policy of the
   // thread that creates them, and Fast DDS threads at SCHED_FIFO (spinning on its shared-memory
   // locks) starved the DDS processes of other runs on the same host.
+  // A normal thread's sleeps may end up to 50 us late by design (the default timer slack lets the
+  // kernel batch wake-ups); at 10 kHz that is half a period, so realtime runs ask for 1 us.
+  if (!lockstep_) prctl(PR_SET_TIMERSLACK, 1000UL, 0UL, 0UL, 0UL);
   if (opt_.realtime_fifo) {
     sched_param sp{};
     sp.sched_priority = 80;

@@ -4,10 +4,12 @@
 
 #include "servoflow/monitor.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -53,6 +55,12 @@ SignalScope::~SignalScope() {
 }
 
 bool stop_requested() { return g_stop.load() != 0; }
+
+void yield_cpu_to_graph(int nice) {
+  errno = 0;
+  int now = getpriority(PRIO_PROCESS, 0);
+  if (errno == 0 && now < nice) setpriority(PRIO_PROCESS, 0, nice);
+}
 
 std::unique_ptr<SlotBase> make_slot(MessageType t) {
   switch (t) {
@@ -129,6 +137,7 @@ bool find_topic_type(Transport& t, const std::string& topic, double wait_s, Mess
 }  // namespace
 
 int print_topics(const MonitorOptions& opt, double measure_s) {
+  monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
   Transport t(opt.domain, "servoflow/monitor/topics", true);
   std::this_thread::sleep_for(std::chrono::duration<double>(opt.discovery_s));
@@ -181,6 +190,7 @@ int print_topics(const MonitorOptions& opt, double measure_s) {
 }
 
 int echo_topic(const EchoOptions& opt) {
+  monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
   Transport t(opt.domain, "servoflow/monitor/echo", true);
   MessageType type;
@@ -250,6 +260,7 @@ int echo_topic(const EchoOptions& opt) {
 }
 
 int hz_topic(const HzOptions& opt) {
+  monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
   Transport t(opt.domain, "servoflow/monitor/hz", true);
   MessageType type;
@@ -300,6 +311,7 @@ int hz_topic(const HzOptions& opt) {
 }
 
 int record_topics(const RecordOptions& opt) {
+  monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
   Transport t(opt.domain, "servoflow/monitor/record", true);
   std::vector<std::string> topics = opt.topics;

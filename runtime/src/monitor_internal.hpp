@@ -24,6 +24,9 @@ class SignalScope {
   std::unique_ptr<Saved> saved_;
 };
 bool stop_requested();
+// Lowers this process to `nice` (never raises it). Call before the transport exists: every thread
+// made afterwards (DDS receive threads, drain and HTTP threads) inherits the value.
+void yield_cpu_to_graph(int nice);
 
 // Best-effort, a deep queue: an observer never slows a reliable writer down with acknowledgements.
 QosSpec observer_qos();

@@ -27,7 +27,6 @@
 // eight threads to each open tab and need pacing and back-pressure per connection on the server.
 // An optional long poll (wait_ms) answers as soon as new data is there (used by tests and curl).
 
-#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -778,11 +777,7 @@ int view_graphs(const ViewOptions& opt) {
                  join(tried).c_str());
     return kExitError;
   }
-  // The view yields the CPU to the graph it watches: every thread made from here on (DDS
-  // receive threads, the drain thread, the HTTP pool) inherits the nice value.
-  errno = 0;
-  int nice_now = getpriority(PRIO_PROCESS, 0);
-  if (errno == 0 && nice_now < opt.nice) setpriority(PRIO_PROCESS, 0, opt.nice);
+  monitor::yield_cpu_to_graph(opt.nice);
   monitor::SignalScope signals;
   ViewServer view(opt);
   httplib::Server http;

@@ -84,6 +84,8 @@ int main(int argc, char** argv) {
   auto add_domain = [](CLI::App* cmd, servoflow::MonitorOptions& o) {
     cmd->add_option("--domain,-d", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
     cmd->add_option("--discovery", o.discovery_s, "seconds to wait for discovery");
+    cmd->add_option("--nice", o.nice, "run at this nice value, so the graph's loop gets the CPU first")
+        ->check(CLI::Range(0, 19));
   };
   servoflow::MonitorOptions topics;
   double measure_s = 1.0;
@@ -158,8 +160,6 @@ int main(int argc, char** argv) {
   view_cmd->add_option("--window", view.window_s, "seconds kept per topic and plotted")->check(CLI::Range(0.1, 3600.0));
   view_cmd->add_option("--watch", view.watch, "topics not plotted are read: survey (1 s in 10: rates, nodes), all, plotted (never)")
       ->check(CLI::IsMember({"survey", "all", "plotted"}));
-  view_cmd->add_option("--nice", view.nice, "run at this nice value, so the graph's loop gets the CPU first")
-      ->check(CLI::Range(0, 19));
   view_cmd->add_option("--assets", view.assets_dir, "folder with index.html, view.js and uPlot (default: build or install tree)");
 
   try {

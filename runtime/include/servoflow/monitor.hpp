@@ -12,6 +12,10 @@ namespace servoflow {
 struct MonitorOptions {
   int domain = 0;
   double discovery_s = 1.5;  // how long to wait for writers to be discovered
+  // The observer's CPU priority below the graph's (0 = the same): on a machine with few cores an
+  // observer at the loop's priority takes its time slices (record --all at nice 0: 43 % of the
+  // 10 kHz deadlines of motor_pid missed; see the README's monitoring table).
+  int nice = 10;
 };
 
 // Every servoflow topic with its type, writers and readers (participant @ host) and measured rate.
@@ -52,7 +56,6 @@ struct ViewOptions : MonitorOptions {
   // Topics a page plots are always read. The others: "survey" = 1 s out of every 10 s (rates,
   // writer nodes, liveness at a tenth of the cost), "all" = always, "plotted" = never.
   std::string watch = "survey";
-  int nice = 10;                   // the view's CPU priority below the graph's (0 = the same)
   std::string assets_dir;          // page and uPlot; "" = $SERVOFLOW_VIEW_DIR, build tree, install tree
 };
 int view_graphs(const ViewOptions& opt);
