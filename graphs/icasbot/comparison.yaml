@@ -40,6 +40,15 @@ metrics:
     scale: 100
     unit: cm
     window: {from: 0.0, to: 5.68}
+  - name: path_dist
+    description: largest normal distance from the platform to the desired path (timing does not count)
+    kind: max_path_distance
+    topic: /icasbot/plant_pose
+    fields: [pose.0, pose.1, pose.2]
+    reference: /icasbot/reference_pose
+    scale: 100
+    unit: cm
+    window: {from: 0.0, to: 5.68}
   - name: mean_speed_err
     description: mean |desired - actual| drum speed over the six motors
     kind: mean_abs_error

@@ -18,7 +18,7 @@
 #                      of motor control (using just the encoder feedback)", Fig. 14)
 #   waypoints          trajectory.waypoints through four task-space poses instead of Eq. (20)
 # Rate variant, combinable with any of the above (in either order):
-#   step_200ms         the paper's 0.2 s control step (Section 4.1): trajectory, ik, dynamics, pwm_map,
+#   step_200ms         the paper's 0.2 s control step (Section 4.1): ik, dynamics, pwm_map,
 #                      controller and driver at 5 Hz, the duty held for 0.2 s. The estimator keeps
 #                      sampling the encoders at 100 Hz (the board reads them continuously).
 # Default rates: control at 100 Hz, plant at 1 kHz (2 substeps of 0.5 ms per tick).
@@ -193,7 +193,9 @@ variants:
   step_200ms:
     description: the paper's 0.2 s control step (duty held 0.2 s); encoders still sampled at 100 Hz
     nodes:
-      trajectory: {rate: 5Hz}
+      # The trajectory stays at 100 Hz: the 5 Hz blocks read the sample of their own instant (the
+      # same values a 5 Hz trajectory would give), and the recorded reference is the path itself,
+      # not 5 Hz chords of it, so errors and the distance to the path count between the steps too.
       ik: {rate: 5Hz}
       dynamics: {rate: 5Hz}
       pwm_map: {rate: 5Hz}

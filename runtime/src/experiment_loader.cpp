@@ -28,13 +28,16 @@ const char* metric_kind_name(MetricKind kind) {
     case MetricKind::any_abs_at_least: return "any_abs_at_least";
     case MetricKind::max_norm_error: return "max_norm_error";
     case MetricKind::rms_norm_error: return "rms_norm_error";
+    case MetricKind::max_path_distance: return "max_path_distance";
+    case MetricKind::rms_path_distance: return "rms_path_distance";
   }
   return "?";
 }
 
 bool is_error_metric(MetricKind kind) {
   return kind == MetricKind::max_abs_error || kind == MetricKind::rms_error || kind == MetricKind::mean_abs_error ||
-         kind == MetricKind::max_norm_error || kind == MetricKind::rms_norm_error;
+         kind == MetricKind::max_norm_error || kind == MetricKind::rms_norm_error ||
+         kind == MetricKind::max_path_distance || kind == MetricKind::rms_path_distance;
 }
 
 const char* plot_kind_name(PlotKind kind) {
@@ -63,7 +66,8 @@ const std::vector<std::string> kTopKeys = {"experiment", "description", "graph",
 const std::vector<std::string> kRunKeys = {"name", "description", "variants", "sets", "paper"};
 const std::vector<std::string> kMetricKinds = {"max_abs_error", "rms_error", "mean_abs_error", "max_abs",
                                                "min", "max", "mean", "any_abs_at_least",
-                                               "max_norm_error", "rms_norm_error"};  // in MetricKind's order
+                                               "max_norm_error", "rms_norm_error", "max_path_distance",
+                                               "rms_path_distance"};  // in MetricKind's order
 const std::vector<std::string> kMetricKeys = {"name", "kind", "topic", "field", "fields", "reference", "reference_field",
                                               "reference_fields", "unit", "description", "threshold", "scale", "window"};
 const std::vector<std::string> kPlotKinds = {"time", "error", "xy"};
@@ -228,8 +232,9 @@ class Parser {
     if (kind.empty() || !contains(kMetricKinds, kind)) return;
 
     if (n["scale"]) number(n["scale"], ctx + "scale", m.scale);
-    const std::vector<std::string> error_kinds = {"max_abs_error", "rms_error", "mean_abs_error", "max_norm_error",
-                                                  "rms_norm_error"};
+    std::vector<std::string> error_kinds;
+    for (std::size_t i = 0; i < kMetricKinds.size(); ++i)
+      if (is_error_metric(static_cast<MetricKind>(i))) error_kinds.push_back(kMetricKinds[i]);
     for (const char* k : {"reference", "reference_field", "reference_fields"}) only_for(n, ctx, k, kind, error_kinds);
     only_for(n, ctx, "threshold", kind, {"any_abs_at_least"});
     if (is_error_metric(m.kind)) {

@@ -46,9 +46,11 @@ struct Accumulator {
     switch (kind) {
       case MetricKind::max_abs_error:
       case MetricKind::max_norm_error:
+      case MetricKind::max_path_distance:
       case MetricKind::max_abs: return max_abs;
       case MetricKind::rms_error:
-      case MetricKind::rms_norm_error: return std::sqrt(sum_sq / N);
+      case MetricKind::rms_norm_error:
+      case MetricKind::rms_path_distance: return std::sqrt(sum_sq / N);
       case MetricKind::mean_abs_error: return sum_abs / N;
       case MetricKind::mean: return sum / N;
       case MetricKind::min: return lo;
@@ -58,6 +60,51 @@ struct Accumulator {
     return 0;
   }
 };
+
+// Points of a recording in the space of some of its fields, one per row inside the window
+// (a path: repeated points, e.g. of a held reference, once).
+std::vector<std::vector<double>> points_in(const TopicRecording& r, const std::vector<int>& columns,
+                                           const TimeWindow& window, bool as_path) {
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 0; i < r.rows(); ++i) {
+    if (!window.contains(r.t_ns[i])) continue;
+    std::vector<double> p;
+    for (int c : columns) p.push_back(r.values[static_cast<std::size_t>(c)][i]);
+    if (!as_path || out.empty() || out.back() != p) out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// Distance from x to the polyline through path (at least one point): the smallest distance to
+// any of its segments, each the projection of x clamped to the segment. O(path size) per point.
+double distance_to_polyline(const std::vector<std::vector<double>>& path, const std::vector<double>& x) {
+  const std::size_t d = x.size();
+  auto dist2 = [&](const std::vector<double>& a, const std::vector<double>& b, double s) {
+    double sum = 0;  // |a + s (b - a) - x|^2
+    for (std::size_t k = 0; k < d; ++k) {
+      double v = a[k] + s * (b[k] - a[k]) - x[k];
+      sum += v * v;
+    }
+    return sum;
+  };
+  double best = dist2(path[0], path[0], 0.0);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const auto& a = path[i];
+    const auto& b = path[i + 1];
+    double num = 0, den = 0;
+    for (std::size_t k = 0; k < d; ++k) {
+      num += (x[k] - a[k]) * (b[k] - a[k]);
+      den += (b[k] - a[k]) * (b[k] - a[k]);
+    }
+    double s = den > 0 ? std::clamp(num / den, 0.0, 1.0) : 0.0;
+    best = std::min(best, dist2(a, b, s));
+  }
+  return std::sqrt(best);
+}
+
+bool is_path_metric(MetricKind k) {
+  return k == MetricKind::max_path_distance || k == MetricKind::rms_path_distance;
+}
 
 }  // namespace
 
@@ -87,6 +134,8 @@ std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std:
     const TopicRecording* r = is_error_metric(m.kind) ? topic(m.reference) : nullptr;
     Accumulator acc{m.kind, m.threshold};
     const bool norm = m.kind == MetricKind::max_norm_error || m.kind == MetricKind::rms_norm_error;
+    const bool path = is_path_metric(m.kind);
+    std::vector<int> columns, reference_columns;  // path metrics: the fields' indices
     std::vector<double> norm_sq;  // per joined sample: sum over fields of the squared error
     std::vector<std::int64_t> norm_t;
     if (!t) {
@@ -111,6 +160,11 @@ std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std:
             fail(key, m.reference + " has no field '" + rf + "'; " + valid_list(rf, r->fields));
             break;
           }
+          if (path) {
+            columns.push_back(t->field_index(field));
+            reference_columns.push_back(r->field_index(rf));
+            continue;
+          }
           ErrorSeries e = tracking_error(*t, field, *r, rf);
           if (norm) {  // every field is joined on the same reference samples
             if (norm_sq.empty()) {
@@ -128,14 +182,20 @@ std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std:
             if (m.window.contains(t->t_ns[i])) acc.add(m.scale * c[i]);
         }
       }
+      if (v.ok && path) {
+        const auto curve = points_in(*r, reference_columns, m.window, true);
+        if (!curve.empty())
+          for (const auto& x : points_in(*t, columns, m.window, false)) acc.add(m.scale * distance_to_polyline(curve, x));
+      }
       if (v.ok && norm)
         for (std::size_t i = 0; i < norm_sq.size(); ++i)
           if (m.window.contains(norm_t[i])) acc.add(m.scale * std::sqrt(norm_sq[i]));
       if (v.ok && acc.n == 0)
         fail(m.window.from > -1e300 || m.window.to < 1e300 ? "window" : "topic",
-             is_error_metric(m.kind) ? "no sample of " + m.reference + " has a sample of " + m.topic +
-                                           " at or before it inside the window"
-                                     : "no samples of " + m.topic + " inside the window");
+             path ? "no samples of " + m.topic + " and " + m.reference + " inside the window"
+             : is_error_metric(m.kind) ? "no sample of " + m.reference + " has a sample of " + m.topic +
+                                             " at or before it inside the window"
+                                       : "no samples of " + m.topic + " inside the window");
     }
     if (v.ok) {
       v.value = acc.value();

@@ -194,6 +194,44 @@ TEST(ExperimentCli, CosinesMetricsMatchClosedFormsAndTheRecordings) {
     EXPECT_EQ(number(row, "reaches_1"), 1.0);
     EXPECT_EQ(number(row, "passes_1"), 0.0);
 
+    // Distance to the path. In 1-D the measured rise stays on the reference's segment [0, 1].
+    EXPECT_NEAR(number(row, "path_1d"), 0.0, 1e-15);
+    // In the (angle, velocity) plane the reference traces the half ellipse
+    // x = A (1 - cos u), y = A pi sin u (A = 0.5, u in [0, pi]) and stops at (1, 0); the measured
+    // one the smaller ellipse with a. The distance of each measured sample to the analytic curve,
+    // by a dense scan of u refined by golden-section search, is a second method for the runtime's
+    // polyline through the 1 kHz samples (chord error ~ (pi/1000)^2 A / 8 ~ 1e-6).
+    auto to_curve = [&](double x, double y) {
+      const double A = 0.5;
+      auto d2 = [&](double u) { return std::pow(A * (1 - std::cos(u)) - x, 2) + std::pow(A * kPi * std::sin(u) - y, 2); };
+      double best_u = 0, best = d2(0);
+      for (int k = 1; k <= 4000; ++k) {
+        double u = kPi * k / 4000;
+        if (d2(u) < best) best = d2(best_u = u);
+      }
+      double lo = std::max(0.0, best_u - kPi / 4000), hi = std::min(kPi, best_u + kPi / 4000);
+      for (int it = 0; it < 60; ++it) {
+        double m1 = hi - 0.618 * (hi - lo), m2 = lo + 0.618 * (hi - lo);
+        (d2(m1) < d2(m2) ? hi : lo) = d2(m1) < d2(m2) ? m2 : m1;
+      }
+      return std::sqrt(std::min(best, d2(0.5 * (lo + hi))));
+    };
+    double path_max = 0, path_sq = 0;
+    std::size_t path_n = 0;
+    const auto& mx = meas.col.at("position.0");
+    const auto& my = meas.col.at("velocity.0");
+    for (std::size_t i = 0; i < meas.t.size(); ++i) {
+      double d = to_curve(mx[i], my[i]);
+      path_max = std::max(path_max, d);
+      if (meas.t[i] <= 500000000) {
+        path_sq += d * d;
+        ++path_n;
+      }
+    }
+    EXPECT_GT(path_max, 0.05) << "the smaller ellipse is well inside the larger one";
+    EXPECT_NEAR(number(row, "path_max"), path_max, 2e-6);
+    EXPECT_NEAR(number(row, "path_rms"), std::sqrt(path_sq / static_cast<double>(path_n)), 2e-6);
+
     // The 200 Hz topic, held: closed form with the hold, and our own join of the CSVs.
     double slow_cf = 0;
     for (std::int64_t tn : ref.t) {

@@ -52,7 +52,11 @@ enum class MetricKind {
   any_abs_at_least,  // 1 if some |value| >= threshold, else 0
   max_norm_error,    // max over samples of the Euclidean norm of the error vector over the fields
                      // (e.g. the distance to the path from pose.0 and pose.2)
-  rms_norm_error     // sqrt(mean over samples of that norm squared)
+  rms_norm_error,    // sqrt(mean over samples of that norm squared)
+  max_path_distance,  // max over the measured samples of their distance to the reference's PATH:
+                      // the polyline through the reference's samples in the fields' space (the
+                      // normal distance to the path; unlike the errors above, timing does not count)
+  rms_path_distance   // sqrt(mean over the measured samples of that distance squared)
 };
 const char* metric_kind_name(MetricKind kind);
 bool is_error_metric(MetricKind kind);

@@ -19,6 +19,11 @@ metrics:
      window: {from: 0.0, to: 0.5}, unit: rad}
   - {name: slow_err, kind: max_abs_error, topic: /cos/slow, field: position.0, reference: /cos/reference,
      window: {to: 0.5}, unit: rad}
+  - {name: path_1d, kind: max_path_distance, topic: /cos/measured, field: position.0, reference: /cos/reference}
+  - {name: path_max, kind: max_path_distance, topic: /cos/measured, fields: [position.0, velocity.0],
+     reference: /cos/reference, unit: rad}
+  - {name: path_rms, kind: rms_path_distance, topic: /cos/measured, fields: [position.0, velocity.0],
+     reference: /cos/reference, window: {to: 0.5}, unit: rad}
   - {name: peak_velocity, kind: max_abs, topic: /cos/reference, fields: [velocity.0], unit: rad/s}
   - {name: lowest, kind: min, topic: /cos/reference, field: position.0, unit: rad}
   - {name: highest, kind: max, topic: /cos/reference, field: position.0, unit: rad}
