@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "graph_csv.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,44 +37,8 @@ namespace fs = std::filesystem;
 const std::string kGraph = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/icasbot/parabola.yaml";
 constexpr double kPathEnd = 5.69;  // s, Eq. (20)
 
-struct Csv {
-  std::vector<std::string> t_text;
-  std::vector<double> t;
-  std::map<std::string, std::vector<double>> col;
-  const std::vector<double>& at(const std::string& name) const {
-    auto it = col.find(name);
-    if (it == col.end()) throw std::runtime_error("no column " + name);
-    return it->second;
-  }
-  double v(const std::string& name, std::size_t row) const { return at(name)[row]; }
-};
-
-Csv read_csv(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
-  Csv csv;
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream s(line);
-    std::string item;
-    while (std::getline(s, item, ',')) names.push_back(item);
-  }
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::string item;
-    for (std::size_t i = 0; std::getline(s, item, ','); ++i) {
-      if (i == 0) {
-        csv.t_text.push_back(item);
-        csv.t.push_back(std::stod(item));
-      } else {
-        csv.col[names.at(i)].push_back(std::stod(item));
-      }
-    }
-  }
-  return csv;
-}
+using Csv = servoflow::test::GraphCsv;
+using servoflow::test::read_graph_csv;
 
 std::string c(const char* field, int i) { return std::string(field) + "." + std::to_string(i); }
 
@@ -129,8 +95,8 @@ Metrics run(const std::string& name, const std::vector<std::string>& variants, i
   EXPECT_NEAR(m.report.simulated_s, kPathEnd, 1e-9) << name;
 
   const Reference ref;
-  const Csv pose = read_csv(m.dir / "icasbot.plant_pose.csv");
-  const Csv drums = read_csv(m.dir / "icasbot.plant_drum_state.csv");
+  const Csv pose = read_graph_csv(m.dir / "icasbot.plant_pose.csv");
+  const Csv drums = read_graph_csv(m.dir / "icasbot.plant_drum_state.csv");
   EXPECT_EQ(pose.t.size(), 5691u);
   EXPECT_EQ(drums.t_text, pose.t_text);
   double sum2 = 0, speed_sum = 0;
@@ -162,7 +128,7 @@ Metrics run(const std::string& name, const std::vector<std::string>& variants, i
   }
   m.rms_err_cm = std::sqrt(sum2 / static_cast<double>(n));
   m.mean_speed_err = speed_sum / static_cast<double>(speed_n);
-  const Csv pwm = read_csv(m.dir / "icasbot.pwm.csv");
+  const Csv pwm = read_graph_csv(m.dir / "icasbot.pwm.csv");
   for (int i = 0; i < 6; ++i)
     for (double u : pwm.at(c("value", i))) m.peak_pwm = std::max(m.peak_pwm, std::abs(u));
   std::printf("[ icasbot  ] %-28s max %6.3f cm  rms %6.3f cm  end %6.3f cm  speed err mean %.3f max %.3f rad/s  "
@@ -177,8 +143,8 @@ Metrics run(const std::string& name, const std::vector<std::string>& variants, i
 TEST(IcasbotGraph, ReferenceAndDrumReferenceAreTheComponentsValues) {
   const Metrics m = run("eq19_reference_check", {}, 120);
   const Reference ref;
-  const Csv r = read_csv(m.dir / "icasbot.reference_pose.csv");
-  const Csv d = read_csv(m.dir / "icasbot.drum_reference.csv");
+  const Csv r = read_graph_csv(m.dir / "icasbot.reference_pose.csv");
+  const Csv d = read_graph_csv(m.dir / "icasbot.drum_reference.csv");
   ASSERT_EQ(r.t.size(), 570u);  // 100 Hz over 5.69 s
   ASSERT_EQ(d.t_text, r.t_text);
   servoflow::kinematics::Vector6d x;
@@ -201,8 +167,8 @@ TEST(IcasbotGraph, ReferenceAndDrumReferenceAreTheComponentsValues) {
   EXPECT_NEAR(r.v("pose.2", r.t.size() - 1), 1.10, 1e-14);
   EXPECT_LT(d.v("position.0", d.t.size() - 1), -10.0);
   // The estimate the controllers see stays within a millimetre of the truth.
-  const Csv est = read_csv(m.dir / "icasbot.estimated_pose.csv");
-  const Csv truth = read_csv(m.dir / "icasbot.plant_pose.csv");
+  const Csv est = read_graph_csv(m.dir / "icasbot.estimated_pose.csv");
+  const Csv truth = read_graph_csv(m.dir / "icasbot.plant_pose.csv");
   std::map<std::string, std::size_t> row;
   for (std::size_t k = 0; k < truth.t.size(); ++k) row[truth.t_text[k]] = k;
   double worst_est = 0;
@@ -284,8 +250,8 @@ TEST(IcasbotGraph, WaypointPathIsTrackedToo) {
   const servoflow::RunOptions o = options("waypoints", {"waypoints"}, 126);
   const servoflow::RunReport rep = servoflow::run_graph(o);
   ASSERT_EQ(rep.exit_code, servoflow::kExitOk) << rep.message;
-  const Csv ref = read_csv(fs::path(o.record_dir) / "icasbot.reference_pose.csv");
-  const Csv pose = read_csv(fs::path(o.record_dir) / "icasbot.plant_pose.csv");
+  const Csv ref = read_graph_csv(fs::path(o.record_dir) / "icasbot.reference_pose.csv");
+  const Csv pose = read_graph_csv(fs::path(o.record_dir) / "icasbot.plant_pose.csv");
   std::map<std::string, std::size_t> row;
   for (std::size_t k = 0; k < pose.t.size(); ++k) row[pose.t_text[k]] = k;
   const double times[] = {0.0, 1.5, 3.5, 5.5};

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "graph_csv.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -37,40 +39,8 @@ constexpr double kComponentStateFeedbackOnly = 0.0610;
 constexpr double kComponentHybrid = 0.00175;
 constexpr double kComponentHybridMeasured = 0.00501;
 
-// One recorded topic: column name -> values, and the time stamps as written (exact decimals of
-// integer ns, so two topics can be joined on them).
-struct Csv {
-  std::vector<std::string> t;
-  std::map<std::string, std::vector<double>> col;
-  const std::vector<double>& at(const std::string& name) const {
-    auto it = col.find(name);
-    if (it == col.end()) throw std::runtime_error("no column " + name);
-    return it->second;
-  }
-};
-
-Csv read_csv(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
-  Csv csv;
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream s(line);
-    std::string item;
-    while (std::getline(s, item, ',')) names.push_back(item);
-  }
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::string item;
-    for (std::size_t i = 0; std::getline(s, item, ','); ++i) {
-      if (i == 0) csv.t.push_back(item);
-      else csv.col[names.at(i)].push_back(std::stod(item));
-    }
-  }
-  return csv;
-}
+using Csv = servoflow::test::GraphCsv;
+using servoflow::test::read_graph_csv;
 
 struct RunResult {
   double max_error[2] = {0, 0};  // max |q - q_d| per joint, rad, at the reference's time stamps
@@ -98,13 +68,13 @@ RunResult run(const std::string& name, const std::vector<std::string>& variants,
   RunResult r;
   r.wall_s = report.wall_s;
   r.dir = o.record_dir;
-  const Csv ref = read_csv(r.dir / "two_link.reference.csv");
-  const Csv plant = read_csv(r.dir / "two_link.plant_state.csv");
+  const Csv ref = read_graph_csv(r.dir / "two_link.reference.csv");
+  const Csv plant = read_graph_csv(r.dir / "two_link.plant_state.csv");
   std::map<std::string, std::size_t> row_of;
-  for (std::size_t i = 0; i < plant.t.size(); ++i) row_of[plant.t[i]] = i;
+  for (std::size_t i = 0; i < plant.t_text.size(); ++i) row_of[plant.t_text[i]] = i;
   std::size_t joined = 0;
-  for (std::size_t i = 0; i < ref.t.size(); ++i) {
-    auto it = row_of.find(ref.t[i]);
+  for (std::size_t i = 0; i < ref.t_text.size(); ++i) {
+    auto it = row_of.find(ref.t_text[i]);
     if (it == row_of.end()) continue;
     ++joined;
     for (int j = 0; j < 2; ++j) {
@@ -112,11 +82,11 @@ RunResult run(const std::string& name, const std::vector<std::string>& variants,
       r.max_error[j] = std::max(r.max_error[j], std::abs(plant.at(c)[it->second] - ref.at(c)[i]));
     }
   }
-  EXPECT_EQ(joined, ref.t.size()) << "every reference sample has a plant sample at the same time";
-  EXPECT_GE(ref.t.size(), 1001u);
+  EXPECT_EQ(joined, ref.t_text.size()) << "every reference sample has a plant sample at the same time";
+  EXPECT_GE(ref.t_text.size(), 1001u);
   for (const auto& [file, peak] : {std::pair<const char*, double*>{"two_link.command.csv", &r.peak_command},
                                    std::pair<const char*, double*>{"two_link.voltage.csv", &r.peak_applied}}) {
-    const Csv v = read_csv(r.dir / file);
+    const Csv v = read_graph_csv(r.dir / file);
     for (const char* c : {"value.0", "value.1"})
       for (double x : v.at(c)) *peak = std::max(*peak, std::abs(x));
   }
@@ -167,14 +137,14 @@ TEST(TwoLinkGraph, SampledHybridControlStaysWithinTheSupply) {
     EXPECT_LT(r->max_error[0], 0.2 * kComponentNoFeedforward);  // the smallest ablation error
   }
   // The estimate is what the controller saw: the truth floored to whole counts (2π/4096 rad).
-  const Csv est = read_csv(sampled.dir / "two_link.estimate.csv");
-  const Csv plant = read_csv(sampled.dir / "two_link.plant_state.csv");
+  const Csv est = read_graph_csv(sampled.dir / "two_link.estimate.csv");
+  const Csv plant = read_graph_csv(sampled.dir / "two_link.plant_state.csv");
   std::map<std::string, std::size_t> row_of;
-  for (std::size_t i = 0; i < plant.t.size(); ++i) row_of[plant.t[i]] = i;
-  ASSERT_GE(est.t.size(), 2001u);
+  for (std::size_t i = 0; i < plant.t_text.size(); ++i) row_of[plant.t_text[i]] = i;
+  ASSERT_GE(est.t_text.size(), 2001u);
   double worst = 0;
-  for (std::size_t i = 0; i < est.t.size(); ++i) {
-    const std::size_t k = row_of.at(est.t[i]);
+  for (std::size_t i = 0; i < est.t_text.size(); ++i) {
+    const std::size_t k = row_of.at(est.t_text[i]);
     for (const char* c : {"position.0", "position.1"}) {
       const double d = plant.at(c)[k] - est.at(c)[i];
       EXPECT_GE(d, -1e-12);
@@ -206,12 +176,12 @@ TEST(TwoLinkGraph, ConsistentStartLeavesOnlyTheHoldError) {
 // and dτ/dt too.
 TEST(TwoLinkGraph, DesiredLoadTorqueMatchesThePlantWhileTracking) {
   const RunResult r = run("load_torque", {}, 44, {"/two_link/load_torque", "/two_link/load_torque_truth"});
-  const Csv want = read_csv(r.dir / "two_link.load_torque.csv");
-  const Csv got = read_csv(r.dir / "two_link.load_torque_truth.csv");
-  ASSERT_EQ(want.t, got.t);
+  const Csv want = read_graph_csv(r.dir / "two_link.load_torque.csv");
+  const Csv got = read_graph_csv(r.dir / "two_link.load_torque_truth.csv");
+  ASSERT_EQ(want.t_text, got.t_text);
   double peak_tau = 0, worst_tau = 0, peak_rate = 0, worst_rate = 0;
-  for (std::size_t i = 0; i < want.t.size(); ++i) {
-    const double t = std::stod(want.t[i]);
+  for (std::size_t i = 0; i < want.t_text.size(); ++i) {
+    const double t = want.t[i];
     for (int j = 0; j < 2; ++j) {
       const std::string e = "effort." + std::to_string(j), v = "velocity." + std::to_string(j);
       peak_tau = std::max(peak_tau, std::abs(want.at(e)[i]));
