@@ -8,6 +8,7 @@
 #include <complex>
 #include <sstream>
 
+#include "../common/third_order_motor_params.hpp"
 #include "control/lqr.hpp"
 #include "control/pole_placement.hpp"
 
@@ -44,13 +45,7 @@ void HybridBlock::declare_params(ParamSchema& s) {
   s.add("lqr.q", &lqr_q_, "diagonal of Q for k = R⁻¹ bᵀ P (Eq. 4-5); replaces k");
   s.add("lqr.r", &lqr_r_, "R of the LQR design (> 0)");
   s.add("voltage_limit", &voltage_limit_, "command saturation, ±", "V");
-  s.add("motor.R", &motor_.R, "armature resistance", "Ohm");
-  s.add("motor.L", &motor_.L, "armature inductance", "H");
-  s.add("motor.Km", &motor_.Km, "torque constant", "N*m/A");
-  s.add("motor.Kb", &motor_.Kb, "back-emf constant", "V*s/rad");
-  s.add("motor.Jm", &motor_.Jm, "rotor inertia (motor side)", "kg*m^2");
-  s.add("motor.Bm", &motor_.Bm, "viscous damping (motor side)", "N*m*s/rad");
-  s.add("motor.gear_ratio", &motor_.r, "load angle = gear_ratio x motor angle");
+  declare_third_order_motor(s, "motor", motor_);
 }
 
 Eigen::Vector3d HybridBlock::design_gains(const motor::ThirdOrderMotor& motor, control::GainUnits& units) const {

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "../common/two_link_arm_params.hpp"
 #include "dynamics/two_link_arm.hpp"
 #include "cable_inverse_block.hpp"
 #include "servoflow/plugin.hpp"
@@ -26,21 +27,13 @@ namespace {
 class InverseDynamicsBlock : public Block {
  public:
   void declare_params(ParamSchema& s) override {
-    s.add("arm.l1", &model_.l1, "length of link 1", "m");
-    s.add("arm.l2", &model_.l2, "length of link 2", "m");
-    s.add("arm.m1", &model_.m1, "mass of link 1", "kg");
-    s.add("arm.m2", &model_.m2, "mass of link 2", "kg");
-    s.add("arm.g", &model_.g, "gravitational acceleration (magnitude)", "m/s^2");
-    s.add("arm.mass_model", &mass_model_, "point: mass at the link's far end (the paper); rod: uniform rod")
-        .one_of({"point", "rod"});
-    s.add("arm.gravity", &model_.gravity, "include G(q)");
+    arm_params_.declare(s);
     s.add("mode", &mode_, "evaluate on the desired trajectory or on the measured state").one_of({"desired", "measured"});
   }
 
   void configure(ConfigureContext& ctx) override {
-    model_.mass_model = mass_model_ == "rod" ? dynamics::MassModel::kRod : dynamics::MassModel::kPoint;
     try {
-      arm_.emplace(model_);
+      arm_.emplace(arm_params_.resolve());
     } catch (const std::invalid_argument& e) {
       throw ConfigError(e.what());
     }
@@ -72,8 +65,7 @@ class InverseDynamicsBlock : public Block {
 
  private:
   static constexpr int kJoints = 2;
-  dynamics::TwoLinkArmModel model_;
-  std::string mass_model_ = "point";
+  TwoLinkArmParams arm_params_;
   std::string mode_ = "desired";
   bool measured_mode_ = false;
   std::optional<dynamics::TwoLinkArm> arm_;

@@ -4,21 +4,13 @@
 
 #include "two_link_plant_block.hpp"
 
+#include "../common/third_order_motor_params.hpp"
+
 #include <cmath>
 
 namespace servoflow {
 
 namespace {
-
-void add_motor(ParamSchema& s, const std::string& p, motor::ThirdOrderMotorParams& m) {
-  s.add(p + ".R", &m.R, "armature resistance", "Ohm");
-  s.add(p + ".L", &m.L, "armature inductance", "H");
-  s.add(p + ".Km", &m.Km, "torque constant", "N*m/A");
-  s.add(p + ".Kb", &m.Kb, "back-emf constant", "V*s/rad");
-  s.add(p + ".Jm", &m.Jm, "rotor inertia (motor side)", "kg*m^2");
-  s.add(p + ".Bm", &m.Bm, "viscous damping (motor side)", "N*m*s/rad");
-  s.add(p + ".gear_ratio", &m.r, "load angle = gear_ratio x motor angle");
-}
 
 Eigen::Vector2d pair(const std::vector<double>& v, const char* key) {
   if (v.size() != 2) throw ConfigError(std::string(key) + ": need 2 values (one per joint), got " + std::to_string(v.size()));
@@ -28,16 +20,9 @@ Eigen::Vector2d pair(const std::vector<double>& v, const char* key) {
 }  // namespace
 
 void TwoLinkPlantBlock::declare_params(ParamSchema& s) {
-  s.add("arm.l1", &config_.arm.l1, "length of link 1", "m");
-  s.add("arm.l2", &config_.arm.l2, "length of link 2", "m");
-  s.add("arm.m1", &config_.arm.m1, "mass of link 1", "kg");
-  s.add("arm.m2", &config_.arm.m2, "mass of link 2", "kg");
-  s.add("arm.g", &config_.arm.g, "gravitational acceleration (magnitude)", "m/s^2");
-  s.add("arm.mass_model", &mass_model_, "point: mass at the link's far end (the paper); rod: uniform rod")
-      .one_of({"point", "rod"});
-  s.add("arm.gravity", &config_.arm.gravity, "include gravity");
-  add_motor(s, "motor1", config_.motors[0]);
-  add_motor(s, "motor2", config_.motors[1]);
+  arm_params_.declare(s);
+  declare_third_order_motor(s, "motor1", config_.motors[0]);
+  declare_third_order_motor(s, "motor2", config_.motors[1]);
   s.add("integration_step", &config_.step, "largest RK4 step", "s");
   s.add("initial", &initial_, "rest: held still at initial_position; state: at initial_position/velocity/acceleration")
       .one_of({"rest", "state"});
@@ -48,7 +33,7 @@ void TwoLinkPlantBlock::declare_params(ParamSchema& s) {
 }
 
 void TwoLinkPlantBlock::configure(ConfigureContext& ctx) {
-  config_.arm.mass_model = mass_model_ == "rod" ? dynamics::MassModel::kRod : dynamics::MassModel::kPoint;
+  config_.arm = arm_params_.resolve();
   const Eigen::Vector2d q0 = pair(initial_position_, "initial_position");
   const Eigen::Vector2d qd0 = pair(initial_velocity_, "initial_velocity");
   const Eigen::Vector2d qdd0 = pair(initial_acceleration_, "initial_acceleration");

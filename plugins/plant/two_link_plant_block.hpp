@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/two_link_arm_params.hpp"
 #include "estimation/encoder.hpp"
 #include "plants/two_link_plant.hpp"
 #include "servoflow/block.hpp"
@@ -38,7 +39,7 @@ class TwoLinkPlantBlock : public Block {
   void publish();
 
   plants::TwoLinkPlantConfig config_;
-  std::string mass_model_ = "point";
+  TwoLinkArmParams arm_params_;  // arm.*, into config_.arm at configure()
   std::string initial_ = "rest";
   std::vector<double> initial_position_{0.0, 0.0};
   std::vector<double> initial_velocity_{0.0, 0.0};
