@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <ctime>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
@@ -93,6 +95,90 @@ const SlotOps* slot_ops(MessageType t) {
   return nullptr;
 }
 
+// Realtime runs hand the samples of topics that no other process of the graph reads (so every
+// reader there is an observer: servoflow echo, record, view) to a publishing thread, so the loop
+// does not serialise and send them itself: with `record --all` on motor_pid that sending was most
+// of what the observer cost the 10 kHz loop. One single-producer/single-consumer ring per topic
+// (0.2 s of samples); the thread drains them every millisecond at normal priority, also when the
+// loop runs SCHED_FIFO. A full ring drops the sample and counts it (reported at the end); with
+// no reader matched nothing is copied at all.
+class ObserverFeed {
+ public:
+  ObserverFeed() = default;
+  ObserverFeed(const ObserverFeed&) = delete;
+  ObserverFeed& operator=(const ObserverFeed&) = delete;
+  ~ObserverFeed() { stop(); }
+  int add(TopicWriter* writer, const SlotOps* ops, const SlotBase& prototype, std::int64_t period_ns) {
+    auto r = std::make_unique<Ring>();
+    r->writer = writer;
+    r->ops = ops;
+    std::size_t n = static_cast<std::size_t>(std::clamp<std::int64_t>(200'000'000 / std::max<std::int64_t>(period_ns, 1), 64, 4096));
+    for (std::size_t i = 0; i < n; ++i) {
+      r->slots.push_back(copy_of(ops, prototype));
+    }
+    rings_.push_back(std::move(r));
+    return static_cast<int>(rings_.size()) - 1;
+  }
+  // Before the loop applies SCHED_FIFO or CPU pinning, so the thread inherits neither.
+  void start() {
+    if (rings_.empty()) return;
+    thread_ = std::thread([this] { drain_loop(); });
+  }
+  // Loop side: never blocks, never allocates.
+  void push(int ring, const SlotBase& slot) {
+    Ring& r = *rings_[static_cast<std::size_t>(ring)];
+    if (!r.writer->has_readers()) return;
+    const std::size_t head = r.head.load(std::memory_order_relaxed);
+    if (head - r.tail.load(std::memory_order_acquire) == r.slots.size()) {
+      ++r.dropped;
+      return;
+    }
+    r.ops->copy(*r.slots[head % r.slots.size()], slot);
+    r.head.store(head + 1, std::memory_order_release);
+  }
+  // Sends what is queued and ends the thread; then returns the drops per ring.
+  void stop() {
+    if (!thread_.joinable()) return;
+    stop_.store(true);
+    thread_.join();
+    drain();
+  }
+  std::uint64_t dropped(int ring) const { return rings_[static_cast<std::size_t>(ring)]->dropped; }
+
+ private:
+  struct Ring {
+    TopicWriter* writer = nullptr;
+    const SlotOps* ops = nullptr;
+    std::vector<std::unique_ptr<SlotBase>> slots;
+    std::atomic<std::size_t> head{0}, tail{0};
+    std::uint64_t dropped = 0;  // loop side only
+  };
+  static std::unique_ptr<SlotBase> copy_of(const SlotOps* ops, const SlotBase& prototype) {
+    // A slot of the prototype's sizes: make() needs them, so copy into a fresh one of size 0 and
+    // let the message's vectors take the prototype's sizes (this is before the loop).
+    auto s = ops->make(0, 0);
+    ops->copy(*s, prototype);
+    return s;
+  }
+  void drain() {
+    for (auto& r : rings_) {
+      std::size_t tail = r->tail.load(std::memory_order_relaxed);
+      const std::size_t head = r->head.load(std::memory_order_acquire);
+      for (; tail != head; ++tail) r->writer->write(*r->slots[tail % r->slots.size()]);
+      r->tail.store(tail, std::memory_order_release);
+    }
+  }
+  void drain_loop() {
+    while (!stop_.load()) {
+      drain();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  std::vector<std::unique_ptr<Ring>> rings_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 struct LocalTopic {
   std::string name;        // "" for an output the graph does not map
   const SlotOps* ops = nullptr;
@@ -101,6 +187,7 @@ struct LocalTopic {
   std::unique_ptr<TopicReader> reader;  // another process writes it
   int writer_node = -1;
   int record_stream = -1;
+  int observer_ring = -1;  // >= 0: written through the ObserverFeed (realtime, no graph reader elsewhere)
 };
 
 struct InputBinding {
@@ -153,6 +240,7 @@ class Executor {
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<Recorder> recorder_;
   std::vector<std::unique_ptr<LocalTopic>> topics_;
+  ObserverFeed observer_feed_;  // after topics_: stopped before their writers go
   std::vector<LocalNode> order_;  // local nodes in schedule order
   std::vector<GroupAccumulator> groups_;
 };
@@ -194,6 +282,8 @@ void Executor::bind() {
       std::int64_t period = writer.spec->period_ns;
       qos.writer_history = static_cast<int>(std::clamp<std::int64_t>(500'000'000 / std::max<std::int64_t>(period, 1), 256, 5000));
       lt->writer = transport_->make_writer(t.name, t.spec.type, qos, writer.spec->name, t.spec.unit);
+      if (!lockstep_ && !remote_reader)
+        lt->observer_ring = observer_feed_.add(lt->writer.get(), lt->ops, *lt->slot, period);
       if (recorder_ && (record_only.empty() || record_only.count(t.name)))
         lt->record_stream = recorder_->add_topic(t.name, t.spec.type, t.spec.size, t.spec.aux_size);
     } else {
@@ -370,7 +460,8 @@ void Executor::publish(LocalNode& n, std::int64_t t) {
     LocalTopic* topic = out.topic;
     topic->slot->seq += 1;
     topic->slot->stamp_ns = t;
-    if (topic->writer) topic->writer->write(*topic->slot);
+    if (topic->observer_ring >= 0) observer_feed_.push(topic->observer_ring, *topic->slot);
+    else if (topic->writer) topic->writer->write(*topic->slot);
     if (topic->record_stream >= 0) recorder_->append(topic->record_stream, *topic->slot);
   }
 }
@@ -395,6 +486,11 @@ void Executor::safe_stop(std::int64_t t) {
     it->activated = false;
   }
   if (recorder_) recorder_->close();
+  observer_feed_.stop();
+  for (auto& t : topics_)
+    if (t->observer_ring >= 0 && observer_feed_.dropped(t->observer_ring) > 0)
+      spdlog::warn("{}: observers missed {} samples (the publishing thread fell behind the loop)", t->name,
+                   observer_feed_.dropped(t->observer_ring));
   // Other processes (lockstep peers, recorders) get the last samples before this participant goes.
   for (auto& t : topics_)
     if (t->writer && !t->writer->flush(std::chrono::milliseconds(2000)))
@@ -406,6 +502,7 @@ RunReport Executor::run() {
   lockstep_ = g_.spec.clock.mode == ClockMode::lockstep;
   duration_ns_ = g_.spec.clock.duration_ns;
   bind();
+  observer_feed_.start();
   // Only now, with the participant's threads already started: threads inherit the policy of the
   // thread that creates them, and Fast DDS threads at SCHED_FIFO (spinning on its shared-memory
   // locks) starved the DDS processes of other runs on the same host.

@@ -163,6 +163,7 @@ template <class T> class TypedWriter : public TopicWriter, public fdds::DataWrit
                eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000))) ==
            ReturnCode_t::RETCODE_OK;
   }
+  bool has_readers() const override { return matched_.load(std::memory_order_relaxed) > 0; }
   int matched_readers() const override {
     fdds::PublicationMatchedStatus st;
     writer_->get_publication_matched_status(st);

@@ -21,6 +21,8 @@ class TopicWriter {
   // may wait up to the QoS blocking time when a reader's history is full).
   virtual void write(const SlotBase& slot) = 0;
   virtual int matched_readers() const = 0;
+  // Whether any reader is matched now (one atomic load; write() is a no-op without one).
+  virtual bool has_readers() const = 0;
   // Waits until every reliable reader has acknowledged what was written (false on timeout): a
   // process that exits right after its last write would otherwise take that sample with it.
   virtual bool flush(std::chrono::milliseconds timeout) = 0;
