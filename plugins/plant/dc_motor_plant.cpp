@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cable_robot_plant_block.hpp"
+#include "drum_load_plant_block.hpp"
 #include "estimation/encoder.hpp"
 #include "motor/dc_motor.hpp"
 #include "servoflow/plugin.hpp"
@@ -94,4 +95,6 @@ SERVOFLOW_PLUGIN("plant", SERVOFLOW_BLOCK("plant.dc_motor", servoflow::DcMotorPl
                  SERVOFLOW_BLOCK("plant.two_link", servoflow::TwoLinkPlantBlock,
                                  "two-link arm with two third-order DC motors, RK4; publishes state, encoder counts, load torque"),
                  SERVOFLOW_BLOCK("plant.cable_robot", servoflow::CableRobotPlantBlock,
-                                 "six-cable ICaSbot: drum motors per Tables 2-3, rigid cables and platform; pose, drums, encoders, load cells"))
+                                 "six-cable ICaSbot: drum motors per Tables 2-3, rigid cables and platform; pose, drums, encoders, load cells"),
+                 SERVOFLOW_BLOCK("plant.drum_load", servoflow::DrumLoadPlantBlock,
+                                 "calibration rig: ICaSbot drum motors (Tables 2-3) each lifting a hanging mass; drums, encoders, load cells"))

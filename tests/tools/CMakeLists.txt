@@ -1,10 +1,10 @@
 # Tool tests: the recording reader and its time-stamp join, experiment files (good and bad),
 # `servoflow experiment` and `servoflow plot` run as child processes, and the two-link ablation
-# experiment end to end. One binary, test_tools, from every test_*.cpp here. DDS domains 100-119.
+# experiment end to end; the ICaSbot calibration and `servoflow fit`. One binary, test_tools, from every test_*.cpp here. DDS domains 100-119 and 180-189 (calibration).
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_tools ${sources})
 target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime)  # test_util.hpp
-target_link_libraries(test_tools PRIVATE servoflow::runtime GTest::gtest GTest::gtest_main)
+target_link_libraries(test_tools PRIVATE servoflow::runtime servoflow::pwm_map yaml-cpp GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_tools PRIVATE
   SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"

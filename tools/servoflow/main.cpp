@@ -10,6 +10,7 @@
 
 #include "board_emu.hpp"
 #include "experiment_runner.hpp"
+#include "fit_command.hpp"
 #include "plot.hpp"
 #include "servoflow/monitor.hpp"
 #include "servoflow/runner.hpp"
@@ -149,6 +150,9 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--unit", plot.unit, "unit of the plotted values, shown on the axis as [unit]");
   plot_cmd->add_option("--from", plot.from, "start of the time window, s");
   plot_cmd->add_option("--to", plot.to, "end of the time window, s");
+  servoflow::tools::FitOptions fit;
+  auto* fit_cmd = servoflow::tools::add_fit_command(app, fit);
+
   servoflow::tools::BoardEmuOptions emu;
   auto* emu_cmd = servoflow::tools::add_board_emu_command(app, emu);
 
@@ -203,5 +207,6 @@ int main(int argc, char** argv) {
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   if (*exp_cmd) return servoflow::run_experiment(exp);
   if (*plot_cmd) return servoflow::plot::plot_recordings(plot);
+  if (*fit_cmd) return servoflow::tools::run_fit(fit);
   return servoflow::kExitUsage;
 }
