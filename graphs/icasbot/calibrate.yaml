@@ -8,7 +8,7 @@
 #   servoflow experiment graphs/icasbot/calibrate_both_loads.yaml --out out/calibration
 #   servoflow fit out/calibration --out tables.yaml --compare graphs/icasbot/robot.yaml
 #
-#   sweep ─ pwm_command ─> driver ─ pwm ─> plant (1 kHz) ─ sensors ─> estimator ─ drum_state
+#   sweep ─ pwm_command ─> driver ─ pwm ─> plant ─ sensors ─> estimator ─ drum_state      (all at 100 Hz)
 #
 # The six motors are swept at the same time, each with its own mass (the fit is per motor).
 # Levels (duty fraction): up 0.08-0.52 in 0.01, down 0.04-0.32 in 0.005, interleaved (level k up,
@@ -39,7 +39,7 @@
 
 graph: icasbot_calibrate
 include: [robot.yaml]
-clock: {mode: lockstep, period: 1ms, duration: 306.5s}
+clock: {mode: lockstep, period: 10ms, duration: 306.5s}
 
 nodes:
   sweep:
@@ -68,7 +68,7 @@ nodes:
 
   plant:
     plugin: plant.drum_load
-    rate: 1kHz
+    rate: 100Hz                   # integrates in 0.1 ms substeps inside each tick (its `substep`)
     params:
       channels: 6
       motors: ${motors}
