@@ -101,12 +101,45 @@ TEST(Calibration, SweepOnTheSimMotorsGivesBackTheTables) {
   ASSERT_EQ(exp.wait(), 0) << exp.err() << slurp(out / "experiment.out");
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const fs::path tables = out / "tables.yaml";
-  Child fit({"fit", out.string(), "--out", tables.string(), "--compare", kRobot.string()}, (out / "fit.out").string());
+  Child fit({"fit", out.string(), "--out", tables.string(), "--compare", kRobot.string(), "--steps", (out / "steps.csv").string()},
+            (out / "fit.out").string());
   ASSERT_EQ(fit.wait(), 0) << fit.err() << slurp(out / "fit.out");
   const std::string report = slurp(out / "fit.out");
   std::printf("%s", report.c_str());
   EXPECT_NE(report.find("2 loads"), std::string::npos);
   EXPECT_NE(report.find("R^2"), std::string::npos);
+
+  // --steps: every step of both runs (2 loads x 6 motors x 102 steps), and each steady-state speed
+  // is Table 3's inverse at its duty and load (the motor's exact equilibrium) to the encoder's 0.05 rpm.
+  {
+    std::vector<std::vector<std::string>> rows;
+    std::ifstream in(out / "steps.csv");
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "run,motor,torque_Nm,duty,direction,start_s,end_s,transient_rpm,steady_rpm,settle_change_rpm");
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+      rows.push_back(cells);
+    }
+    ASSERT_EQ(rows.size(), 2u * 6u * 102u);
+    double worst = 0.0;
+    int checked = 0;
+    for (const auto& r : rows) {
+      const int motor = std::stoi(r[1]) - 1;
+      const double tau = std::stod(r[2]), duty = std::stod(r[3]), steady = std::stod(r[8]);
+      const servoflow::motor::DrumMotor m(servoflow::motor::icasbot_drum_motor_params(motor));
+      const double want = m.steady_state_speed(duty, tau) * 60.0 / (2.0 * M_PI);
+      const double breakaway = std::abs(duty) > (duty > 0 ? pm::kIcasbotTable2[motor].up(0, tau) : pm::kIcasbotTable2[motor].down(0, tau)) / 100;
+      if (!breakaway) continue;  // held by the gearbox: the drum never started
+      worst = std::max(worst, std::abs(steady - want));
+      ++checked;
+    }
+    std::printf("steady-state speeds of %d started steps vs Table 3's inverse: worst %.4f rpm\n", checked, worst);
+    EXPECT_GT(checked, 1000);
+    EXPECT_LT(worst, 0.06);
+  }
 
   // The file is the robot file's pwm_tables block: it parses, and the robot file's anchors are there.
   const std::string text = slurp(tables);

@@ -315,6 +315,9 @@ CLI::App* add_fit_command(CLI::App& app, FitOptions& o) {
       ->check(CLI::NonNegativeNumber);
   c->add_option("--min-points", o.min_points, "fewest steps per load and equation (default: speed degree + 1)")
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--steps", o.steps_csv,
+                "also write every measured step to this CSV (run, motor, tau, duty, transient and steady rpm: the "
+                "speed-PWM profiles of the paper's Figs. 10-11)");
   c->add_option("--compare", o.compare, "a robot file whose pwm_tables the fit is compared with (PWM differences on a grid)")
       ->check(CLI::ExistingFile);
   return c;
@@ -336,6 +339,17 @@ int run_fit(const FitOptions& o) {
     for (const auto& r : runs) {
       measure_run(r, o, points, notes);
       loads[r.torque].push_back(r.dir);
+    }
+    if (!o.steps_csv.empty()) {
+      std::ofstream f(o.steps_csv);
+      if (!f) throw FitError(o.steps_csv + ": cannot write");
+      f << "run,motor,torque_Nm,duty,direction,start_s,end_s,transient_rpm,steady_rpm,settle_change_rpm\n";
+      for (const auto& p : points)
+        f << p.source << "," << p.channel + 1 << "," << num(p.torque, 8) << "," << num(p.speeds.duty, 8) << ","
+          << (p.speeds.direction > 0 ? "up" : "down") << "," << num(p.speeds.start, 10) << "," << num(p.speeds.end, 10) << ","
+          << num(p.speeds.transient_speed * pwm_map::kRadPerSecToRpm, 8) << ","
+          << num(p.speeds.steady_speed * pwm_map::kRadPerSecToRpm, 8) << ","
+          << num(p.speeds.settle_change * pwm_map::kRadPerSecToRpm, 6) << "\n";
     }
     std::printf("servoflow fit: %zu run(s), %zu loads:", runs.size(), loads.size());
     for (const auto& kv : loads) std::printf(" %s N*m (%zu run%s)", num(kv.first, 4).c_str(), kv.second.size(), kv.second.size() > 1 ? "s" : "");

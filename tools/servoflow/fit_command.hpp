@@ -33,6 +33,7 @@ struct FitOptions {
   double min_rpm = 0.5;
   int min_points = 0;         // per load and equation; 0: degree + 1 (4 steady state, 3 transient)
   std::string compare;        // a robot file with pwm_tables to compare against
+  std::string steps_csv;      // write every measured step here (the speed-PWM profiles of Figs. 10-11)
 };
 
 CLI::App* add_fit_command(CLI::App& app, FitOptions& options);
