@@ -28,7 +28,7 @@ inline std::vector<double> pwm_levels(double from, double to, double increment, 
 }
 
 enum class SweepOrder {
-  kInterleaved,  // level 1 up, level 1 down, level 2 up, ...: a hanging load stays near its start height
+  kInterleaved,  // level 1 up, level 1 down, level 2 up, ...: a hanging load wanders less than with all up first
   kUpThenDown,   // every upward level, then every downward one (the paper's "gradually increased")
 };
 

@@ -12,8 +12,8 @@
 #
 # The six motors are swept at the same time, each with its own mass (the fit is per motor).
 # Levels (duty fraction): up 0.08-0.52 in 0.01, down 0.04-0.32 in 0.005, interleaved (level k up,
-# then level k down, so a hanging mass stays near its start height rather than climbing through
-# every upward step first). They cover the tables' 0-50 rpm for all six motors at both loads:
+# then level k down, so a hanging mass wanders less than if it climbed through every upward step
+# first; it still drifts down, see `hw` below). They cover the tables' 0-50 rpm for all six motors at both loads:
 # Table 3 needs 21-40 % at 50 rpm upward and 12.5-17 % downward, Table 2 33-39 % upward and
 # 25.5-30.5 % downward (the sim motor's own start from rest needs up to 51 % upward for a mean
 # 50 rpm over 0.2 s: motor 3 at 460 g; see the README); a step below a motor's start-up threshold (Table 2's a tau + b) leaves

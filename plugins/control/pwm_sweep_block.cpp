@@ -18,7 +18,7 @@ void PwmSweepBlock::declare_params(ParamSchema& s) {
   s.add("down.increment", &down_increment_, "step between downward levels, duty magnitude");
   s.add("directions", &directions_, "which directions to sweep").one_of({"both", "up", "down"});
   s.add("order", &order_,
-        "interleaved: level k up then level k down (the load stays near its start height); up_then_down: all up, then all down")
+        "interleaved: level k up then level k down (the load wanders less than with all up first); up_then_down: all up, then all down")
       .one_of({"interleaved", "up_then_down"});
   s.add("step_duration", &step_duration_, "time each level is held", "s");
   s.add("rest_duration", &rest_duration_, "zero duty after each step, so the next starts from rest", "s");
