@@ -265,12 +265,15 @@ OscillationAnalysis analyze_oscillation(const std::vector<double>& t, const std:
     for (std::size_t k = 0; k + 2 < n; ++k) s += out.extreme_times[k + 2] - out.extreme_times[k];
     out.period = s / static_cast<double>(n - 2);
   }
-  if (std::isfinite(out.period) && out.period > 0.0) {
-    const double t0 = out.extreme_times.front();
-    const int periods = static_cast<int>(std::floor((out.extreme_times.back() - t0) / out.period + 1e-9));
-    const double t1 = t0 + periods * out.period;
-    if (periods >= 1) {
-      const double w = 2.0 * kPi / out.period;
+  if (n >= 3) {
+    // The last (up to 4) whole periods, at their own period: over a long record a slightly
+    // drifting period would dephase a single-frequency projection.
+    const std::size_t p = std::min<std::size_t>(4, (n - 1) / 2);
+    const double t0 = out.extreme_times[n - 1 - 2 * p];
+    const double t1 = out.extreme_times[n - 1];
+    const double local_period = (t1 - t0) / static_cast<double>(p);
+    if (p >= 1 && local_period > 0.0) {
+      const double w = 2.0 * kPi / local_period;
       double sc = 0.0, ss = 0.0, sm = 0.0, span = 0.0;
       for (std::size_t k = 0; k + 1 < idx.size(); ++k) {  // trapezoids on [t0, t1]
         const double ta = t[idx[k]], tb = t[idx[k + 1]];

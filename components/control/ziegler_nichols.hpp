@@ -102,8 +102,8 @@ struct OscillationAnalysis {
   // two full cycles were seen (a decayed loop), NaN for an empty window.
   double decay_ratio = std::numeric_limits<double>::quiet_NaN();
   double amplitude = 0.0;               // mean of the last (up to 4) half peak-to-peak amplitudes
-  // Amplitude of the fundamental (Fourier coefficient at 1 / period over the whole periods from the
-  // first analysed extreme): what the describing function of a relay predicts, without the
+  // Amplitude of the fundamental (Fourier coefficient over the last, up to 4, whole periods at their
+  // own period): what the describing function of a relay predicts, without the
   // harmonics a square-wave drive leaves in a peak (0 when there is no period).
   double fundamental_amplitude = 0.0;
   double band = 0.0;                    // the band used

@@ -15,6 +15,7 @@
 #include "control/pid.hpp"
 #include "dual_pid_block.hpp"
 #include "hybrid_block.hpp"
+#include "relay_block.hpp"
 #include "servoflow/plugin.hpp"
 
 namespace servoflow {
@@ -123,4 +124,6 @@ SERVOFLOW_PLUGIN("control", SERVOFLOW_BLOCK("control.pid", servoflow::PidBlock,
                  SERVOFLOW_BLOCK("control.dual_pid", servoflow::DualPidBlock,
                                  "ICaSbot Eq. (19): PWM feedforward + PID on drum angle/speed + PID on drum torque r T"),
                  SERVOFLOW_BLOCK("control.constant", servoflow::ConstantCommandBlock,
-                                 "open-loop command on a time window (jog, step test)"))
+                                 "open-loop command on a time window (jog, step test)"),
+                 SERVOFLOW_BLOCK("control.relay", servoflow::RelayBlock,
+                                 "relay with hysteresis and the ports of control.pid (relay tuning experiment)"))

@@ -255,25 +255,18 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
   std::set<std::string> stack{fs::weakly_canonical(path).string()};
   if (root["include"]) loader.includes_of(path, root["include"], g.definitions, stack);
 
-  // Variants, in the order given.
+  // Variants, in the order given; then overlays (variant bodies given by a program, e.g. the
+  // relay `servoflow tune` substitutes for a PID), through the same code.
   const YAML::Node variants = root["variants"];
-  for (const auto& v : options.variants) {
-    if (!variants || !variants.IsMap() || !variants[v]) {
-      std::vector<std::string> names;
-      if (variants && variants.IsMap())
-        for (auto it = variants.begin(); it != variants.end(); ++it) names.push_back(it->first.Scalar());
-      diag.error({path, 0, 0}, "", "variants", "no variant '" + v + "'; " + valid_list(v, names));
-      continue;
-    }
-    const YAML::Node var = variants[v];
+  auto apply_variant = [&](const YAML::Node& var, const std::string& label) {
     if (!var.IsMap()) {
-      diag.error(location_of(path, var), "", "variants." + v, "a variant must be a map");
-      continue;
+      diag.error(location_of(path, var), "", label, "a variant must be a map");
+      return;
     }
     for (auto it = var.begin(); it != var.end(); ++it) {
       std::string key = it->first.Scalar();
       if (!contains(kVariantKeys, key)) {
-        diag.error(location_of(path, it->first), "", "variants." + v + "." + key,
+        diag.error(location_of(path, it->first), "", label + "." + key,
                    "unknown key in a variant; " + valid_list(key, kVariantKeys));
         continue;
       }
@@ -289,6 +282,26 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
         root[key] = it->second;
       }
     }
+  };
+  for (const auto& v : options.variants) {
+    if (!variants || !variants.IsMap() || !variants[v]) {
+      std::vector<std::string> names;
+      if (variants && variants.IsMap())
+        for (auto it = variants.begin(); it != variants.end(); ++it) names.push_back(it->first.Scalar());
+      diag.error({path, 0, 0}, "", "variants", "no variant '" + v + "'; " + valid_list(v, names));
+      continue;
+    }
+    apply_variant(variants[v], "variants." + v);
+  }
+  for (std::size_t i = 0; i < options.overlays.size(); ++i) {
+    YAML::Node var;
+    try {
+      var = unmarked_copy(YAML::Load(options.overlays[i]));
+    } catch (const YAML::Exception& e) {
+      diag.error({}, "", "overlay " + std::to_string(i + 1), "not valid YAML: " + e.msg);
+      continue;
+    }
+    apply_variant(var, "overlay " + std::to_string(i + 1));
   }
 
   // --set overrides: node.param[.sub]=value or clock.key=value; values are YAML ("[1, 2]", "true").

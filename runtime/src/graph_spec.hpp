@@ -71,6 +71,7 @@ struct GraphSpec {
 struct LoadOptions {
   std::vector<std::string> variants;  // applied in order
   std::vector<std::string> sets;      // "node.param=value" / "clock.key=value", YAML-typed values
+  std::vector<std::string> overlays;  // YAML text of variant bodies ({nodes: {...}}), after the variants
 };
 
 // Parses and checks the file's structure; throws GraphError listing every problem found.

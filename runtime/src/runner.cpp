@@ -15,6 +15,7 @@ GraphSpec load_for_run(const GraphOptions& opt) {
   LoadOptions lo;
   lo.variants = opt.variants;
   lo.sets = opt.sets;
+  lo.overlays = opt.overlays;
   return load_graph(opt.graph_file, lo);
 }
 

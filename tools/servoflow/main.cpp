@@ -11,6 +11,7 @@
 #include "board_emu.hpp"
 #include "experiment_runner.hpp"
 #include "plot.hpp"
+#include "tune.hpp"
 #include "servoflow/monitor.hpp"
 #include "servoflow/runner.hpp"
 
@@ -149,6 +150,44 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--unit", plot.unit, "unit of the plotted values, shown on the axis as [unit]");
   plot_cmd->add_option("--from", plot.from, "start of the time window, s");
   plot_cmd->add_option("--to", plot.to, "end of the time window, s");
+  servoflow::TuneOptions tune;
+  auto* tune_cmd = app.add_subcommand(
+      "tune",
+      "Ziegler-Nichols tuning of one PID loop of a graph (lockstep, in this process): ultimate gain by raising kp, a "
+      "relay experiment, the open-loop reaction curve; prints the gains of each method side by side in the node's units");
+  tune_cmd->footer(
+      "The loop node is a control.pid or control.dual_pid (for the latter, Eq. 18's speed loop: --loop NODE or "
+      "NODE.speed; its torque PID is off in every run). --channel picks the channel that is analysed (0-based, as "
+      "the recorded fields position.0, ...); every channel of the node gets the same kp or relay. Each run is the "
+      "graph's clock.duration unless --duration. --out DIR keeps every run's recording in DIR/runs/, writes "
+      "DIR/tune.md and ultimate.png, relay.png, reaction.png.");
+  tune_cmd->add_option("graph", tune.graph, "graph YAML file")->required()->check(CLI::ExistingFile);
+  tune_cmd->add_option("--loop,-l", tune.loop, "the PID node to tune (NODE, or NODE.speed for a control.dual_pid)")
+      ->required();
+  tune_cmd->add_option("--variant,-V", tune.variants, "apply a named variant of the graph (repeatable, in order)");
+  tune_cmd->add_option("--set,-s", tune.sets, "override a parameter for every run: node.param=value (repeatable)")
+      ->allow_extra_args(false);
+  tune_cmd->add_option("--method,-m", tune.method, "ultimate | relay | reaction | all")
+      ->check(CLI::IsMember({"ultimate", "relay", "reaction", "all"}));
+  tune_cmd->add_option("--channel,-c", tune.channel, "channel analysed (0-based)")->check(CLI::NonNegativeNumber);
+  tune_cmd->add_option("--out,-o", tune.out_dir, "write tune.md, plots and every run's recording here");
+  tune_cmd->add_option("--domain", tune.domain, "DDS domain id of the runs (default: the graph's)")->check(CLI::Range(0, 232));
+  tune_cmd->add_option("--duration", tune.duration_s, "seconds per closed-loop run (default: clock.duration)");
+  tune_cmd->add_option("--reaction-duration", tune.reaction_duration_s, "seconds of the open-loop run (default: --duration)");
+  tune_cmd->add_option("--from", tune.from_s, "oscillations are analysed from this time on, s");
+  tune_cmd->add_option("--kp-start", tune.kp_start, "first kp of the search (default: the node's kp)");
+  tune_cmd->add_option("--kp-min", tune.kp_min, "lowest kp tried (default: start / 1000)");
+  tune_cmd->add_option("--kp-max", tune.kp_max, "highest kp tried (default: start * 1000)");
+  tune_cmd->add_option("--tolerance", tune.tolerance, "stop bisecting when kp_unstable / kp_stable - 1 <= this")
+      ->check(CLI::PositiveNumber);
+  tune_cmd->add_option("--max-runs", tune.max_runs, "most runs of the kp search")->check(CLI::PositiveNumber);
+  tune_cmd->add_option("--relay-amplitude", tune.relay_amplitude,
+                       "relay half-swing d, output unit (default: 10 % of the larger output limit)");
+  tune_cmd->add_option("--relay-hysteresis", tune.relay_hysteresis, "relay hysteresis band, input unit (default 0)");
+  tune_cmd->add_option("--step", tune.step, "reaction-curve step, output unit (default: 20 % of the larger output limit)");
+  tune_cmd->add_option("--step-time", tune.step_time, "when the step is applied, s (default: 10 % of the run)");
+  tune_cmd->add_flag("--no-progress", [&](std::int64_t) { tune.progress = false; }, "no progress line");
+
   servoflow::tools::BoardEmuOptions emu;
   auto* emu_cmd = servoflow::tools::add_board_emu_command(app, emu);
 
@@ -202,6 +241,7 @@ int main(int argc, char** argv) {
   if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   if (*exp_cmd) return servoflow::run_experiment(exp);
+  if (*tune_cmd) return servoflow::tune_loop(tune);
   if (*plot_cmd) return servoflow::plot::plot_recordings(plot);
   return servoflow::kExitUsage;
 }

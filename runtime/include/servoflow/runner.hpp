@@ -14,6 +14,10 @@ struct GraphOptions {
   std::string graph_file;
   std::vector<std::string> variants;
   std::vector<std::string> sets;
+  // Variant bodies as YAML text ("{nodes: {pid: {plugin: control.relay, ...}}}"), applied after
+  // `variants` and before `sets` by the same overlay rules (a changed plugin starts with fresh
+  // params, null removes): how a tool substitutes a block without writing a graph file.
+  std::vector<std::string> overlays;
 };
 
 struct RunOptions : GraphOptions {
@@ -47,6 +51,44 @@ struct RunReport {
 };
 
 RunReport run_graph(const RunOptions& options);
+
+// A graph as built (plugins loaded, parameters bound, ports declared), not run: what a tool needs
+// to address a node's ports and parameters.
+struct PortInfo {
+  std::string port;
+  std::string topic;  // "" when the graph leaves the port unmapped
+  std::string type;   // JointState, ActuatorCommand, ...
+  std::string unit;
+  int size = 0;
+  bool required = true;
+};
+struct ParamInfo {
+  std::string key;    // dotted ("torque.kp")
+  std::string value;  // the bound value as YAML text
+  std::string unit;
+  std::string description;
+};
+struct NodeInfo {
+  std::string name;
+  std::string plugin;
+  double period_s = 0;
+  std::vector<PortInfo> inputs, outputs;
+  std::vector<ParamInfo> params;
+  const PortInfo* input(const std::string& port) const;
+  const PortInfo* output(const std::string& port) const;
+  const ParamInfo* param(const std::string& key) const;
+};
+struct GraphInfo {
+  std::string name;
+  std::string file;
+  double period_s = 0;    // clock.period
+  double duration_s = 0;  // clock.duration
+  bool lockstep = true;
+  std::vector<NodeInfo> nodes;  // in file order
+  const NodeInfo* node(const std::string& name) const;
+};
+// Throws std::runtime_error with the graph's diagnostics (the text check_graph prints).
+GraphInfo describe_graph(const GraphOptions& options);
 int check_graph(const GraphOptions& options);             // prints diagnostics; exit code
 int print_plugins(const std::string& name);               // "" = all
 int print_graph_dot(const GraphOptions& options, const std::string& out_file);
