@@ -302,8 +302,10 @@ OscillationAnalysis analyze_oscillation(const std::vector<double>& t, const std:
       }
     }
   }
-  if (!out.oscillating()) {
-    out.decay_ratio = 0.0;  // settled inside the band: decayed
+  double largest = 0.0;
+  for (double h : out.half_amplitudes) largest = std::max(largest, h);
+  if (!out.oscillating() || largest < o.min_amplitude) {
+    out.decay_ratio = 0.0;  // settled inside the band, or only noise: decayed
     return out;
   }
   // log half amplitude against the half-cycle index: slope b, ratio per period exp(2 b).

@@ -89,6 +89,9 @@ struct OscillationOptions {
   double min_band = 0.0;
   double band_fraction = 0.02;
   int skip = 2;  // extremes dropped at the start (the excitation's transient, not the loop's mode)
+  // An oscillation whose largest half amplitude stays below this is noise (a quantised loop
+  // limit-cycling at a count or two): decay_ratio 0, as for a decayed one.
+  double min_amplitude = 0.0;
 };
 
 struct OscillationAnalysis {

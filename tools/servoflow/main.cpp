@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
   tune_cmd->footer(
       "The loop node is a control.pid or control.dual_pid (for the latter, Eq. 18's speed loop: --loop NODE or "
       "NODE.speed; its torque PID is off in every run). --channel picks the channel that is analysed (0-based, as "
-      "the recorded fields position.0, ...); every channel of the node gets the same kp or relay. Each run is the "
+      "the recorded fields position.0, ...); every channel of the node gets the same kp; the relay acts on the analysed channel only. Each run is the "
       "graph's clock.duration unless --duration. --out DIR keeps every run's recording in DIR/runs/, writes "
       "DIR/tune.md and ultimate.png, relay.png, reaction.png.");
   tune_cmd->add_option("graph", tune.graph, "graph YAML file")->required()->check(CLI::ExistingFile);
@@ -178,6 +178,8 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("--kp-start", tune.kp_start, "first kp of the search (default: the node's kp)");
   tune_cmd->add_option("--kp-min", tune.kp_min, "lowest kp tried (default: start / 1000)");
   tune_cmd->add_option("--kp-max", tune.kp_max, "highest kp tried (default: start * 1000)");
+  tune_cmd->add_option("--min-amplitude", tune.min_amplitude,
+                       "error oscillations smaller than this (input unit) count as noise (default: 5 quanta of the measured signal)");
   tune_cmd->add_option("--tolerance", tune.tolerance, "stop bisecting when kp_unstable / kp_stable - 1 <= this")
       ->check(CLI::PositiveNumber);
   tune_cmd->add_option("--max-runs", tune.max_runs, "most runs of the kp search")->check(CLI::PositiveNumber);

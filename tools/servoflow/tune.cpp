@@ -74,6 +74,9 @@ double param_number(const NodeInfo& n, const std::string& key, double fallback) 
   }
 }
 
+// "1" (a duty fraction) reads badly after a number.
+std::string shown(const std::string& unit) { return unit == "1" ? "fraction" : unit; }
+
 bool is_pid_plugin(const std::string& plugin) { return plugin == "control.pid" || plugin == "control.dual_pid"; }
 
 Loop find_loop(const GraphInfo& g, const std::string& spec, int channel) {
@@ -135,7 +138,7 @@ Loop find_loop(const GraphInfo& g, const std::string& spec, int channel) {
     l.gain_out = percent ? "%" : "fraction";
     l.gain_in = deg ? "deg" : "rad";
   } else {
-    l.gain_out = l.out_unit;
+    l.gain_out = shown(l.out_unit);
     l.gain_in = l.in_unit;
   }
   return l;
@@ -196,7 +199,9 @@ class Runner {
     r.command_line = "servoflow tune (run " + name + ")";
     RunResult out;
     const auto level = spdlog::get_level();
-    if (level < spdlog::level::warn) spdlog::set_level(spdlog::level::warn);  // one info line per run otherwise
+    // The runs' own log lines (one per run, and every fault) would bury the result; a fault is
+    // reported in the trial's note. --log-level debug keeps them.
+    if (level != spdlog::level::debug && level != spdlog::level::trace) spdlog::set_level(spdlog::level::off);
     out.report = run_graph(r);
     spdlog::set_level(level);
     if (out.report.exit_code != kExitOk) {
@@ -352,7 +357,9 @@ MethodResult ultimate_method(Runner& runner, const Loop& l, const TuneOptions& o
         if (rr.t.size() >= 3) {
           control::OscillationOptions oo;
           oo.from = o.from_s;
-          oo.min_band = 3.0 * quantum(rr.output);
+          const double q = quantum(rr.output);
+          oo.min_band = 3.0 * q;
+          oo.min_amplitude = o.min_amplitude >= 0 ? o.min_amplitude : 5.0 * q;
           t.oscillation = control::analyze_oscillation(rr.t, rr.error, oo);
         }
         runs.emplace_back(kp, std::move(rr));
@@ -403,7 +410,8 @@ MethodResult relay_method(Runner& runner, const Loop& l, const TuneOptions& o, d
   m.title = "relay";
   m.ran = true;
   const double d = o.relay_amplitude > 0 ? o.relay_amplitude : 0.1 * larger_limit(l);
-  std::string params = "{channels: " + std::to_string(l.channels) + ", channel: -1, amplitude: " + exact(d) +
+  std::string params = "{channels: " + std::to_string(l.channels) + ", channel: " + std::to_string(o.channel) +
+                       ", amplitude: " + exact(d) +
                        ", hysteresis: " + exact(o.relay_hysteresis) + ", controlled: " + l.field +
                        ", input_unit: " + yaml_text(l.in_unit) + ", output_unit: " + yaml_text(l.out_unit);
   if (std::isfinite(l.out_min)) params += ", output_min: " + exact(l.out_min);
@@ -421,14 +429,14 @@ MethodResult relay_method(Runner& runner, const Loop& l, const TuneOptions& o, d
   oo.skip = 4;
   oo.min_band = std::max(3.0 * quantum(rr.output), 0.5 * o.relay_hysteresis);
   const auto a = rr.t.size() >= 3 ? control::analyze_oscillation(rr.t, rr.error, oo) : control::OscillationAnalysis{};
-  m.detail = "relay d = " + num(d) + " " + l.out_unit + ", hysteresis " + num(o.relay_hysteresis) + " " + l.in_unit +
+  m.detail = "relay on channel " + std::to_string(o.channel) + " (the others: feedforward only), d = " + num(d) + " " + shown(l.out_unit) + ", hysteresis " + num(o.relay_hysteresis) + " " + l.in_unit +
              (l.feedforward_topic.empty() ? "" : ", on top of the feedforward") + ", one run of " + num(duration) +
              " s: " + std::to_string(a.cycles) + " cycles, error amplitude " + num(a.amplitude) + " " + l.in_unit +
              " (fundamental " + num(a.fundamental_amplitude) + "), period " + num(a.period) + " s, amplitude ratio " +
              num(a.decay_ratio, 3) + " per period";
   if (rr.diverged) m.detail += "; the run stopped early: " + rr.note;
   if (!a.oscillating() || !(a.fundamental_amplitude > 0)) {
-    m.error = "the relay (d = " + num(d) + " " + l.out_unit + ") did not make channel " + std::to_string(o.channel) +
+    m.error = "the relay (d = " + num(d) + " " + shown(l.out_unit) + ") did not make channel " + std::to_string(o.channel) +
               " oscillate (" + std::to_string(a.cycles) +
               " cycles): raise --relay-amplitude (a dead band larger than d holds the motor) or lengthen the run";
     return m;
@@ -456,14 +464,17 @@ MethodResult reaction_method(Runner& runner, const Loop& l, const TuneOptions& o
   m.title = "reaction";
   m.ran = true;
   const double du = o.step > 0 ? o.step : 0.2 * larger_limit(l);
-  const double ts = o.step_time >= 0 ? o.step_time : 0.1 * duration;
+  // The replaced node only acts at its own ticks: the step starts at the first tick at or after
+  // the time asked for (else L would include the wait for that tick).
+  const double ts_asked = o.step_time >= 0 ? o.step_time : 0.1 * duration;
+  const double ts = l.period_s > 0 ? std::ceil(ts_asked / l.period_s - 1e-9) * l.period_s : ts_asked;
   const std::string overlay = "{nodes: {" + l.node + ": {plugin: control.constant, params: {channels: " +
                               std::to_string(l.channels) + ", channel: " + std::to_string(o.channel) +
                               ", value: " + exact(du) + ", start_time: " + exact(ts) + ", unit: " +
                               yaml_text(l.out_unit) + "}, inputs: null}}}";
   progress.show("reaction curve (loop opened)");
   RunResult rr = runner.run("reaction", {}, {overlay}, duration, true);
-  m.detail = "loop opened: " + l.node + " replaced by a step of " + num(du) + " " + l.out_unit + " on channel " +
+  m.detail = "loop opened: " + l.node + " replaced by a step of " + num(du) + " " + shown(l.out_unit) + " on channel " +
              std::to_string(o.channel) + " at t = " + num(ts) + " s (other channels 0), one run of " + num(duration) +
              " s";
   if (rr.diverged) m.detail += "; the run stopped early (" + rr.note + "), the recording up to there is fitted";
@@ -477,7 +488,7 @@ MethodResult reaction_method(Runner& runner, const Loop& l, const TuneOptions& o
   m.detail += "\n  tangent at t = " + num(c.t_inflection) + " s: slope " + num(c.slope) + " " + l.in_unit +
               "/s, R = " + num(c.reaction_rate) + " " + l.in_unit + "/s per " + l.out_unit + ", L = " + num(c.lag) +
               " s; " +
-              (c.settled ? "settled: K = " + num(c.gain) + " " + l.in_unit + "/" + l.out_unit + ", T = " +
+              (c.settled ? "settled: K = " + num(c.gain) + " " + l.in_unit + "/" + shown(l.out_unit) + ", T = " +
                                num(c.time_constant) + " s"
                          : "integrating (no final value: K, T undefined; the rule uses R and L)");
   try {
@@ -489,7 +500,7 @@ MethodResult reaction_method(Runner& runner, const Loop& l, const TuneOptions& o
     return m;
   }
   m.figure.title = "reaction curve: " + l.measured_topic + " " + l.field + "." + std::to_string(o.channel) +
-                   " after a step of " + num(du) + " " + l.out_unit + " (R = " + num(c.reaction_rate) + ", L = " +
+                   " after a step of " + num(du) + " " + shown(l.out_unit) + " (R = " + num(c.reaction_rate) + ", L = " +
                    num(c.lag) + " s)";
   m.figure.xlabel = "t [s]";
   m.figure.ylabel = plot::axis_label("measured " + l.field, l.in_unit);
@@ -619,7 +630,24 @@ int tune_loop(const TuneOptions& o) {
     };
     if (want_ultimate) timed(ultimate_method, duration);
     if (want_relay) timed(relay_method, duration);
-    if (want_reaction) timed(reaction_method, reaction_duration);
+    if (want_reaction) {
+      timed(reaction_method, reaction_duration);
+      // The open-loop step does not see the controller's sampling; a zero-order hold adds about
+      // half a period of dead time to the loop. When that matters, show the rule with L + T/2.
+      const MethodResult& r = results.back();
+      if (r.ok && r.curve && l.period_s > 0.2 * r.curve->lag) {
+        MethodResult z = r;
+        z.name = "reaction_zoh";
+        z.title = "reaction+T/2";
+        z.curve->lag += 0.5 * l.period_s;
+        z.detail = "the reaction curve's L plus half the control period (" + num(0.5 * l.period_s) +
+                   " s, the zero-order hold's delay): L = " + num(z.curve->lag) + " s";
+        z.figure.series.clear();
+        z.wall_s = 0;
+        fill_gains(z);
+        results.push_back(std::move(z));
+      }
+    }
   } catch (const UsageError& e) {
     progress.finish();
     std::fprintf(stderr, "tune: %s\n", e.what());
@@ -634,6 +662,17 @@ int tune_loop(const TuneOptions& o) {
   std::fputs(text.c_str(), stdout);
   if (!o.out_dir.empty()) {
     std::ofstream(fs::path(o.out_dir) / "tune.md") << "```\n" << text << "```\n";
+    // Machine-readable: one row per method; Ku and the gains in the node's units (PID rule),
+    // R in measured unit/s per command unit, L in s.
+    std::ofstream csv(fs::path(o.out_dir) / "tune.csv");
+    csv << "method,status,ku,pu,reaction_rate,lag,kp,ki,kd\n";
+    for (const auto& m : results) {
+      const ZnGains& pid = m.gains[2];
+      csv << m.name << "," << (m.ok ? "ok" : "failed") << "," << exact(m.ku * l.gain_scale) << "," << exact(m.pu)
+          << "," << exact(m.curve ? m.curve->reaction_rate : NAN) << "," << exact(m.curve ? m.curve->lag : NAN) << ","
+          << exact(m.ok ? pid.kp * l.gain_scale : NAN) << "," << exact(m.ok ? pid.ki * l.gain_scale : NAN) << ","
+          << exact(m.ok ? pid.kd * l.gain_scale : NAN) << "\n";
+    }
     std::vector<std::pair<plot::Figure, std::string>> figures;
     for (const auto& m : results)
       if (m.ok && !m.figure.series.empty())
@@ -641,7 +680,7 @@ int tune_loop(const TuneOptions& o) {
     const auto errors = plot::render_all(figures);
     for (std::size_t i = 0; i < errors.size(); ++i)
       if (!errors[i].empty()) std::fprintf(stderr, "tune: plot %s: %s\n", figures[i].second.c_str(), errors[i].c_str());
-    std::printf("\nwrote %s/tune.md, the plots and the runs' recordings (%s/runs/)\n", o.out_dir.c_str(),
+    std::printf("\nwrote %s/tune.md, tune.csv, the plots and the runs' recordings (%s/runs/)\n", o.out_dir.c_str(),
                 o.out_dir.c_str());
   }
   return rc;

@@ -6,7 +6,8 @@
 //             doubling/halving, then bisected on the decay ratio of the error oscillation of one
 //             channel until it is 1 (components/control/ziegler_nichols.hpp) -> Ku, Pu;
 //   relay     the node replaced by control.relay (same ports, through a graph overlay, as a
-//             variant would) -> amplitude and period of the error -> Ku = 4 d / (pi a1), Pu;
+//             variant would), relaying on the analysed channel only (the others get the
+//             feedforward alone) -> amplitude and period of the error -> Ku = 4 d / (pi a1), Pu;
 //   reaction  the node replaced by control.constant (the loop opened, a step of its output on
 //             one channel) -> tangent at the steepest slope of the measured field -> R, L.
 // Then the ZN P/PI/PID gains of each method side by side in the node's own gain units (the
@@ -34,6 +35,7 @@ struct TuneOptions {
   double from_s = 0;                // analysis window start (oscillation)
   double kp_start = -1;             // default: the node's kp (1 if <= 0)
   double kp_min = -1, kp_max = -1;  // default: kp_start / 1000, kp_start * 1000
+  double min_amplitude = -1;        // error oscillations below this are noise (default: 5 encoder counts, from the data)
   double tolerance = 0.02;          // bisection stops at kp_unstable / kp_stable - 1 <= tolerance
   int max_runs = 30;
   double relay_amplitude = -1;      // default: 10 % of the larger output limit (1 if unlimited)
