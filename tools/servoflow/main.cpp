@@ -186,6 +186,7 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("--relay-amplitude", tune.relay_amplitude,
                        "relay half-swing d, output unit (default: 10 % of the larger output limit)");
   tune_cmd->add_option("--relay-hysteresis", tune.relay_hysteresis, "relay hysteresis band, input unit (default 0)");
+  tune_cmd->add_flag("--relay-all", tune.relay_all, "relay on every channel of the node (default: the analysed channel only)");
   tune_cmd->add_option("--step", tune.step, "reaction-curve step, output unit (default: 20 % of the larger output limit)");
   tune_cmd->add_option("--step-time", tune.step_time, "when the step is applied, s (default: 10 % of the run)");
   tune_cmd->add_flag("--no-progress", [&](std::int64_t) { tune.progress = false; }, "no progress line");

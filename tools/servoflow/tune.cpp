@@ -410,7 +410,8 @@ MethodResult relay_method(Runner& runner, const Loop& l, const TuneOptions& o, d
   m.title = "relay";
   m.ran = true;
   const double d = o.relay_amplitude > 0 ? o.relay_amplitude : 0.1 * larger_limit(l);
-  std::string params = "{channels: " + std::to_string(l.channels) + ", channel: " + std::to_string(o.channel) +
+  const int relay_channel = o.relay_all ? -1 : o.channel;
+  std::string params = "{channels: " + std::to_string(l.channels) + ", channel: " + std::to_string(relay_channel) +
                        ", amplitude: " + exact(d) +
                        ", hysteresis: " + exact(o.relay_hysteresis) + ", controlled: " + l.field +
                        ", input_unit: " + yaml_text(l.in_unit) + ", output_unit: " + yaml_text(l.out_unit);
@@ -429,7 +430,7 @@ MethodResult relay_method(Runner& runner, const Loop& l, const TuneOptions& o, d
   oo.skip = 4;
   oo.min_band = std::max(3.0 * quantum(rr.output), 0.5 * o.relay_hysteresis);
   const auto a = rr.t.size() >= 3 ? control::analyze_oscillation(rr.t, rr.error, oo) : control::OscillationAnalysis{};
-  m.detail = "relay on channel " + std::to_string(o.channel) + " (the others: feedforward only), d = " + num(d) + " " + shown(l.out_unit) + ", hysteresis " + num(o.relay_hysteresis) + " " + l.in_unit +
+  m.detail = (o.relay_all ? std::string("relay on every channel") : "relay on channel " + std::to_string(o.channel) + " (the others: feedforward only)") + ", d = " + num(d) + " " + shown(l.out_unit) + ", hysteresis " + num(o.relay_hysteresis) + " " + l.in_unit +
              (l.feedforward_topic.empty() ? "" : ", on top of the feedforward") + ", one run of " + num(duration) +
              " s: " + std::to_string(a.cycles) + " cycles, error amplitude " + num(a.amplitude) + " " + l.in_unit +
              " (fundamental " + num(a.fundamental_amplitude) + "), period " + num(a.period) + " s, amplitude ratio " +
@@ -439,6 +440,16 @@ MethodResult relay_method(Runner& runner, const Loop& l, const TuneOptions& o, d
     m.error = "the relay (d = " + num(d) + " " + shown(l.out_unit) + ") did not make channel " + std::to_string(o.channel) +
               " oscillate (" + std::to_string(a.cycles) +
               " cycles): raise --relay-amplitude (a dead band larger than d holds the motor) or lengthen the run";
+    return m;
+  }
+  if (rr.diverged) {
+    m.error = "the relay run stopped early (" + rr.note + "): lower --relay-amplitude";
+    return m;
+  }
+  if (a.cycles < 3 || !(a.decay_ratio >= 0.8 && a.decay_ratio <= 1.25)) {
+    m.error = "the relay oscillation did not settle into a limit cycle (" + std::to_string(a.cycles) +
+              " cycles, amplitude ratio " + num(a.decay_ratio, 3) +
+              " per period): change --relay-amplitude or --relay-hysteresis, or lengthen the run";
     return m;
   }
   m.ku = control::relay_ultimate_gain(d, a.fundamental_amplitude);

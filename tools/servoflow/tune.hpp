@@ -7,7 +7,9 @@
 //             channel until it is 1 (components/control/ziegler_nichols.hpp) -> Ku, Pu;
 //   relay     the node replaced by control.relay (same ports, through a graph overlay, as a
 //             variant would), relaying on the analysed channel only (the others get the
-//             feedforward alone) -> amplitude and period of the error -> Ku = 4 d / (pi a1), Pu;
+//             feedforward alone; --relay-all: every channel) -> amplitude and period of the error
+//             -> Ku = 4 d / (pi a1) with a1 the fundamental's amplitude, Pu; refused when the run
+//             faulted or the oscillation is not a settled limit cycle;
 //   reaction  the node replaced by control.constant (the loop opened, a step of its output on
 //             one channel) -> tangent at the steepest slope of the measured field -> R, L.
 // Then the ZN P/PI/PID gains of each method side by side in the node's own gain units (the
@@ -40,6 +42,7 @@ struct TuneOptions {
   int max_runs = 30;
   double relay_amplitude = -1;      // default: 10 % of the larger output limit (1 if unlimited)
   double relay_hysteresis = 0;      // input unit
+  bool relay_all = false;           // relay on every channel (default: the analysed one only)
   double step = -1;                 // reaction step (output unit); default: 20 % of the larger output limit
   double step_time = -1;            // default: 10 % of the reaction run
   bool progress = true;             // a progress line, only when stderr is a terminal
