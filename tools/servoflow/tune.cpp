@@ -497,7 +497,7 @@ MethodResult reaction_method(Runner& runner, const Loop& l, const TuneOptions& o
   }
   const auto& c = *m.curve;
   m.detail += "\n  tangent at t = " + num(c.t_inflection) + " s: slope " + num(c.slope) + " " + l.in_unit +
-              "/s, R = " + num(c.reaction_rate) + " " + l.in_unit + "/s per " + l.out_unit + ", L = " + num(c.lag) +
+              "/s, R = " + num(c.reaction_rate) + " " + l.in_unit + "/s per " + shown(l.out_unit) + ", L = " + num(c.lag) +
               " s; " +
               (c.settled ? "settled: K = " + num(c.gain) + " " + l.in_unit + "/" + shown(l.out_unit) + ", T = " +
                                num(c.time_constant) + " s"
