@@ -116,24 +116,49 @@ TEST(GraphLoader, ParsesClockRatesAndIncludes) {
 
 TEST(GraphLoader, VariantsOverlayInOrder) {
   fs::path f = write_temp("good.yaml", kGood);
-  GraphSpec g = load_graph(f.string(), LoadOptions{{"fast"}, {}});
+  GraphSpec g = load_graph(f.string(), LoadOptions{{"fast"}, {}, {}});
   EXPECT_EQ(g.clock.period_ns, 500'000);
   EXPECT_EQ(g.clock.duration_ns, 500'000'000);  // untouched keys survive the overlay
   EXPECT_EQ(g.nodes[1].params["gain"].as<double>(), 5.0);
   EXPECT_EQ(g.nodes[1].plugin, "test.gain");
 
-  GraphSpec s = load_graph(f.string(), LoadOptions{{"swap"}, {}});
+  GraphSpec s = load_graph(f.string(), LoadOptions{{"swap"}, {}, {}});
   EXPECT_EQ(s.nodes[1].plugin, "test.delay");
   EXPECT_TRUE(s.nodes[1].params.IsNull()) << "a new plugin starts with fresh params";
 
-  GraphSpec r = load_graph(f.string(), LoadOptions{{"remove"}, {}});
+  GraphSpec r = load_graph(f.string(), LoadOptions{{"remove"}, {}, {}});
   EXPECT_EQ(r.nodes.size(), 1u);
+}
+
+TEST(GraphLoader, OverlaysApplyLikeVariantsAfterThemAndBeforeSets) {
+  // What `servoflow tune` does to substitute a relay or a step for a PID node.
+  fs::path f = write_temp("good.yaml", kGood);
+  LoadOptions o;
+  o.variants = {"fast"};
+  o.overlays = {"{nodes: {g: {plugin: test.delay, params: {steps: 3}, inputs: {in: null, other: /x}}}}"};
+  o.sets = {"g.steps=4"};
+  GraphSpec g = load_graph(f.string(), o);
+  EXPECT_EQ(g.clock.period_ns, 500'000);  // the variant still applies
+  ASSERT_EQ(g.nodes.size(), 2u);
+  EXPECT_EQ(g.nodes[1].plugin, "test.delay");
+  EXPECT_FALSE(g.nodes[1].params["gain"]) << "a new plugin starts with fresh params";
+  EXPECT_EQ(g.nodes[1].params["steps"].as<int>(), 4);  // --set comes last
+  ASSERT_EQ(g.nodes[1].inputs.size(), 1u);             // null removed 'in'
+  EXPECT_EQ(g.nodes[1].inputs[0].port, "other");
+  LoadOptions bad;
+  bad.overlays = {"{nodes: {g: {plugin: [unclosed"};
+  try {
+    load_graph(f.string(), bad);
+    FAIL() << "a malformed overlay loaded";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlay 1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GraphLoader, UnknownVariantListsTheValidOnes) {
   fs::path f = write_temp("good.yaml", kGood);
   try {
-    load_graph(f.string(), LoadOptions{{"fsat"}, {}});
+    load_graph(f.string(), LoadOptions{{"fsat"}, {}, {}});
     FAIL() << "expected an error";
   } catch (const GraphError& e) {
     EXPECT_NE(std::string(e.what()).find("no variant 'fsat'; did you mean 'fast'? valid: fast, swap, remove"),
@@ -144,20 +169,20 @@ TEST(GraphLoader, UnknownVariantListsTheValidOnes) {
 
 TEST(GraphLoader, SetOverridesAreYamlTyped) {
   fs::path f = write_temp("good.yaml", kGood);
-  GraphSpec g = load_graph(f.string(), LoadOptions{{}, {"g.gain=7", "src.nested.deep=[1, 2]", "clock.duration=2s"}});
+  GraphSpec g = load_graph(f.string(), LoadOptions{{}, {"g.gain=7", "src.nested.deep=[1, 2]", "clock.duration=2s"}, {}});
   EXPECT_EQ(g.nodes[1].params["gain"].as<double>(), 7.0);
   EXPECT_EQ(g.nodes[0].params["nested"]["deep"].size(), 2u);
   EXPECT_EQ(g.clock.duration_ns, 2'000'000'000);
   EXPECT_EQ(g.nodes[0].params["slope"].as<double>(), 2.0) << "siblings of an override survive";
 
   try {
-    load_graph(f.string(), LoadOptions{{}, {"gg.gain=1"}});
+    load_graph(f.string(), LoadOptions{{}, {"gg.gain=1"}, {}});
     FAIL();
   } catch (const GraphError& e) {
     EXPECT_NE(std::string(e.what()).find("--set names no node 'gg'; did you mean 'g'?"), std::string::npos) << e.what();
   }
   // An override that is the wrong type is reported as coming from the command line.
-  std::string text = errors_of(f.string(), LoadOptions{{}, {"g.gain=high"}});
+  std::string text = errors_of(f.string(), LoadOptions{{}, {"g.gain=high"}, {}});
   EXPECT_NE(text.find("<command line>: error: node 'g': key 'gain': expected number, found 'high'"), std::string::npos)
       << text;
 }
