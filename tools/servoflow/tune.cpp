@@ -671,6 +671,8 @@ int tune_loop(const TuneOptions& o) {
   progress.finish();
   const std::string text = report(l, o, g, results);
   std::fputs(text.c_str(), stdout);
+  for (const auto& m : results)
+    if (!m.ok) std::fprintf(stderr, "tune: %s failed: %s\n", m.title.c_str(), m.error.c_str());
   if (!o.out_dir.empty()) {
     std::ofstream(fs::path(o.out_dir) / "tune.md") << "```\n" << text << "```\n";
     // Machine-readable: one row per method; Ku and the gains in the node's units (PID rule),
