@@ -16,6 +16,7 @@
 #include "dual_pid_block.hpp"
 #include "hybrid_block.hpp"
 #include "pwm_sweep_block.hpp"
+#include "relay_block.hpp"
 #include "servoflow/plugin.hpp"
 
 namespace servoflow {
@@ -126,4 +127,6 @@ SERVOFLOW_PLUGIN("control", SERVOFLOW_BLOCK("control.pid", servoflow::PidBlock,
                  SERVOFLOW_BLOCK("control.constant", servoflow::ConstantCommandBlock,
                                  "open-loop command on a time window (jog, step test)"),
                  SERVOFLOW_BLOCK("control.pwm_sweep", servoflow::PwmSweepBlock,
-                                 "calibration sweep (Section 4.1): PWM levels up and down, each step from rest"))
+                                 "calibration sweep (Section 4.1): PWM levels up and down, each step from rest"),
+                 SERVOFLOW_BLOCK("control.relay", servoflow::RelayBlock,
+                                 "relay with hysteresis and the ports of control.pid (relay tuning experiment)"))

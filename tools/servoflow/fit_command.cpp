@@ -155,7 +155,7 @@ std::vector<std::string> run_dirs(const std::string& arg) {
   if (!fs::is_directory(arg)) throw FitError(arg + ": not a folder");
   if (fs::exists(fs::path(arg) / "run.yaml")) return {arg};
   std::vector<std::string> out;
-  for (const fs::path base : {fs::path(arg) / "runs", fs::path(arg)}) {
+  for (const fs::path& base : {fs::path(arg) / "runs", fs::path(arg)}) {
     if (!fs::is_directory(base)) continue;
     for (const auto& e : fs::directory_iterator(base))
       if (e.is_directory() && fs::exists(e.path() / "run.yaml")) out.push_back(e.path().string());
