@@ -6,67 +6,14 @@
 #include <stdexcept>
 #include <string>
 
-#include "pwm_map/pwm_regime.hpp"
-
 namespace servoflow {
 
-namespace {
-std::vector<std::vector<double>> rows(const std::array<pwm_map::MotorPwmTable, pwm_map::kIcasbotMotorCount>& t, bool up) {
-  std::vector<std::vector<double>> out;
-  for (const auto& m : t) {
-    const auto& p = up ? m.up : m.down;
-    out.push_back({p.d, p.e, p.f, p.a, p.b});
-  }
-  return out;
-}
-}  // namespace
-
-CableRobotPlantBlock::CableRobotPlantBlock()
-    : ss_up_(rows(pwm_map::kIcasbotTable3, true)),
-      ss_down_(rows(pwm_map::kIcasbotTable3, false)),
-      su_up_(rows(pwm_map::kIcasbotTable2, true)),
-      su_down_(rows(pwm_map::kIcasbotTable2, false)) {}
-
-void CableRobotPlantBlock::declare_params(ParamSchema& s) {
-  robot_params_.declare(s);
-  platform_params_.declare(s);
-  s.add("motors.steady_state.up", &ss_up_, "Table 3 upward rows [d, e, f, a, b] per motor: the torque-speed curves");
-  s.add("motors.steady_state.down", &ss_down_, "Table 3 downward rows per motor");
-  s.add("motors.start_up.up", &su_up_, "Table 2 upward rows per motor: a tau + b is the breakaway duty");
-  s.add("motors.start_up.down", &su_down_, "Table 2 downward rows per motor");
-  s.add("motors.inertia", &inertia_, "drum + reflected motor inertia at the drum", "kg*m^2");
-  s.add("plant_mismatch", &plant_mismatch_, "the motors need this factor times the tables' PWM (1 = as calibrated)");
-  s.add("substep", &substep_, "largest integration step inside a tick", "s");
-  s.add("counts_per_rev", &counts_per_rev_, "drum encoder counts per revolution (600 lines x 4)");
-  s.add("load_cell_noise_std", &noise_std_, "std of the Gaussian load-cell noise", "N");
-  s.add("seed", &seed_, "seed of the load-cell noise (std::mt19937_64)");
-  s.add("initial_pose", &initial_pose_, "pose at t = 0, at rest; empty = geometry.reference_pose", "m, rad");
-}
+void CableRobotPlantBlock::declare_params(ParamSchema& s) { params_.declare(s); }
 
 void CableRobotPlantBlock::configure(ConfigureContext& ctx) {
-  plants::CableRobotPlantParams p;
-  p.geometry = robot_params_.geometry();
-  if (p.geometry.cable_count() != 6)
-    throw ConfigError("geometry: plant.cable_robot models exactly 6 cables, got " + std::to_string(p.geometry.cable_count()));
-  p.reference_pose = robot_params_.reference();
-  p.platform = platform_params_.build(robot_params_.axis());
+  const plants::CableRobotPlantParams p = params_.build();
+  initial_ = params_.initial(p);
   try {
-    const auto ss = pwm_map::pwm_tables_from_rows(ss_up_, ss_down_, "motors.steady_state");
-    const auto su = pwm_map::pwm_tables_from_rows(su_up_, su_down_, "motors.start_up");
-    if (ss.size() != 6 || su.size() != 6)
-      throw std::invalid_argument("motors: need 6 rows per table (one per drum), got " + std::to_string(ss.size()) +
-                                  " and " + std::to_string(su.size()));
-    for (std::size_t i = 0; i < 6; ++i) {
-      p.motors[i].steady_state = ss[i];
-      p.motors[i].start_up = su[i];
-      p.motors[i].inertia = inertia_;
-      p.motors[i].plant_mismatch = plant_mismatch_;
-    }
-    p.substep = substep_;
-    p.encoder_counts_per_rev = counts_per_rev_;
-    p.load_cell_noise_std = noise_std_;
-    p.seed = static_cast<std::uint64_t>(seed_);
-    initial_ = initial_pose_.empty() ? p.reference_pose : kinematics::pose_from_list(initial_pose_, "initial_pose");
     plant_.emplace(p);
     plant_->reset(initial_);
   } catch (const std::invalid_argument& e) {

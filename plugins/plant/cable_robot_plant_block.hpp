@@ -17,7 +17,7 @@
 #include <optional>
 #include <vector>
 
-#include "../common/cable_robot_params.hpp"
+#include "../common/cable_robot_plant_params.hpp"
 #include "plants/cable_robot_plant.hpp"
 #include "servoflow/block.hpp"
 
@@ -25,7 +25,6 @@ namespace servoflow {
 
 class CableRobotPlantBlock : public Block {
  public:
-  CableRobotPlantBlock();
   Role role() const override { return Role::plant; }
   bool direct_feedthrough() const override { return false; }
   void declare_params(ParamSchema& s) override;
@@ -36,16 +35,7 @@ class CableRobotPlantBlock : public Block {
  private:
   void publish();
 
-  CableRobotParams robot_params_;
-  CablePlatformParamsBinding platform_params_;
-  std::vector<std::vector<double>> ss_up_, ss_down_, su_up_, su_down_;
-  double inertia_ = 3.0e-3;
-  double plant_mismatch_ = 1.0;
-  double substep_ = 2.0e-4;
-  int counts_per_rev_ = 2400;
-  double noise_std_ = 0.0;
-  int seed_ = 1;
-  std::vector<double> initial_pose_;
+  CableRobotPlantParamsBinding params_;  // shared with `servoflow board-emu --model icasbot`
   std::optional<plants::CableRobotPlant> plant_;
   kinematics::Vector6d initial_;
   char fault_message_[200] = {};

@@ -232,6 +232,14 @@ void overlay_node(YAML::Node nodes, const std::string& name, const YAML::Node& c
 
 }  // namespace
 
+Definitions load_definitions(const std::string& path, Diagnostics& diag) {
+  Loader loader(diag);
+  Definitions defs;
+  std::set<std::string> stack;
+  loader.load_include(path, {path, 0, 0}, defs, stack);
+  return defs;
+}
+
 GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
   Diagnostics diag;
   Loader loader(diag);

@@ -76,6 +76,10 @@ struct LoadOptions {
 // Parses and checks the file's structure; throws GraphError listing every problem found.
 GraphSpec load_graph(const std::string& path, const LoadOptions& options = {});
 
+// The top-level keys of `path` and of what it includes, as a graph that includes it sees them;
+// problems go to `diag`.
+Definitions load_definitions(const std::string& path, Diagnostics& diag);
+
 // "1ms", "0.2 s", "5" (seconds) -> ns; "10kHz", "100 Hz", "1000" -> period in ns. false on junk.
 bool parse_duration_ns(const std::string& text, std::int64_t& ns);
 bool parse_rate_period_ns(const std::string& text, std::int64_t& ns);

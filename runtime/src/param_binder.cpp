@@ -1,5 +1,7 @@
 #include "param_binder.hpp"
 
+#include "servoflow/runner.hpp"
+
 #include <algorithm>
 #include <set>
 
@@ -210,6 +212,27 @@ class Binder {
 
 void bind_params(const ParamSchema& schema, const NodeSpec& node, const GraphSpec& graph, Diagnostics& diag) {
   Binder(schema, node, graph, diag).run();
+}
+
+void bind_params_from_yaml(const ParamSchema& schema, const std::string& params_yaml, const std::string& definitions_file,
+                           const std::string& who) {
+  Diagnostics diag;
+  GraphSpec g;
+  g.file = who;
+  g.definitions = load_definitions(definitions_file, diag);
+  if (!diag.ok()) throw GraphError(diag);
+  NodeSpec n;
+  n.name = who;
+  n.plugin = who;
+  n.where = {definitions_file, 0, 0};
+  try {
+    n.params = YAML::Load(params_yaml);
+  } catch (const YAML::Exception& e) {
+    diag.error({who, 0, 0}, who, "", "bad parameter map: " + e.msg);
+    throw GraphError(diag);
+  }
+  bind_params(schema, n, g, diag);
+  if (!diag.ok()) throw GraphError(diag);
 }
 
 }  // namespace servoflow

@@ -35,6 +35,24 @@ int check_graph(const GraphOptions& opt) {
   }
 }
 
+std::vector<NodeParameters> graph_parameters(const GraphOptions& opt) {
+  PluginRegistry registry;
+  BuiltGraph g = build_graph(load_for_run(opt), registry);
+  std::vector<NodeParameters> out;
+  for (const BuiltNode& n : g.nodes) {
+    NodeParameters p;
+    p.name = n.spec->name;
+    p.plugin = n.spec->plugin;
+    p.role = role_name(n.role);
+    // Declaring again reads the bound members: each entry's default text is its current value.
+    ParamSchema schema;
+    n.handle.block->declare_params(schema);
+    for (const ParamEntry& e : schema.entries()) p.values.emplace_back(e.key, e.default_text);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 namespace {
 
 std::string port_line(const PortSpec& p) {

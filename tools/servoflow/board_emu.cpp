@@ -1,5 +1,6 @@
 // `servoflow board-emu`: the board protocol's reference firmware (components/board) on a
-// pseudo-terminal, driving simulated motors (components/motor) in real time.
+// pseudo-terminal, driving simulated motors (components/motor) or the whole six-cable ICaSbot
+// (components/plants/cable_robot_plant.hpp, configured from a robot file) in real time.
 //
 // Timing model, per direction: a frame occupies the line for size x 10 / baud s (8N1), frames
 // queue behind each other, then --latency-ms is added; the board side's FEEDBACK backlog is
@@ -19,6 +20,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdarg>
 #include <cmath>
@@ -37,7 +39,9 @@
 #include "estimation/encoder.hpp"
 #include "motor/dc_motor.hpp"
 #include "motor/drum_motor.hpp"
+#include "servoflow/params.hpp"
 #include "servoflow/runner.hpp"
+#include "../../plugins/common/cable_robot_plant_params.hpp"
 
 namespace servoflow::tools {
 namespace {
@@ -97,6 +101,127 @@ class DrumChannel : public Channel {
   double mass_, radius_;
 };
 
+// What the board's outputs drive and its inputs read: advance() holds the duties over dt, then
+// the encoders and load cells show the state at the end.
+class Rig {
+ public:
+  virtual ~Rig() = default;
+  virtual void advance(const std::int16_t* wire_duty, double dt) = 0;
+  virtual std::int64_t encoder(int i) const = 0;  // counts
+  virtual double load(int j) const = 0;           // what load cell j measures (N or N m)
+  virtual const char* warning() { return nullptr; }  // a new modelling problem to log, once
+};
+
+// Independent actuators (--model dc_motor | drum), one per output, each with an encoder and
+// (the first --motors of the load cells) a load cell.
+class ChannelRig : public Rig {
+ public:
+  ChannelRig(const BoardEmuOptions& o) : encoder_({o.counts_per_rev, false}) {
+    for (int i = 0; i < o.motors; ++i) {
+      if (o.model == "drum")
+        channels_.push_back(std::make_unique<DrumChannel>(i, o.mass, o.drum_radius));
+      else
+        channels_.push_back(std::make_unique<DcMotorChannel>(o.supply_voltage, o.load_torque));
+    }
+  }
+  void advance(const std::int16_t* wire_duty, double dt) override {
+    for (std::size_t i = 0; i < channels_.size(); ++i) channels_[i]->advance(board::duty_from_wire(wire_duty[i]), dt);
+  }
+  std::int64_t encoder(int i) const override { return encoder_.quantise(channels_[static_cast<std::size_t>(i)]->angle()); }
+  double load(int j) const override {
+    return static_cast<std::size_t>(j) < channels_.size() ? channels_[static_cast<std::size_t>(j)]->load() : 0.0;
+  }
+
+ private:
+  estimation::Encoder encoder_;
+  std::vector<std::unique_ptr<Channel>> channels_;
+};
+
+// The six-cable ICaSbot (--model icasbot): plants::CableRobotPlant, the model plant.cable_robot
+// simulates, with its parameters read from the robot file by the plant block's own binding
+// (plugins/common/cable_robot_plant_params.hpp) as graphs/icasbot/parabola.yaml's plant node does:
+// the drums are coupled through the platform, encoder i counts drum i (counts_per_rev of the robot
+// file) and load cell j reads cable j's tension with the robot file's noise. Starts at rest at the
+// reference pose (every drum angle 0, so the counts start at 0).
+class IcasbotRig : public Rig {
+ public:
+  explicit IcasbotRig(const plants::CableRobotPlantParams& p, const kinematics::Vector6d& start) : plant_(p) {
+    plant_.reset(start);
+    if (plant_.state().slack) throw std::invalid_argument("the robot file's reference pose has a slack cable at rest");
+  }
+  void advance(const std::int16_t* wire_duty, double dt) override {
+    kinematics::Vector6d u;
+    for (int i = 0; i < 6; ++i) u[i] = board::duty_from_wire(wire_duty[i]);
+    plant_.step(u, dt);
+  }
+  std::int64_t encoder(int i) const override { return plant_.sensors().encoder_counts[static_cast<std::size_t>(i)]; }
+  double load(int j) const override { return j < 6 ? plant_.sensors().load_cell_tension[j] : 0.0; }
+  const char* warning() override {
+    const plants::CableRobotPlantState& s = plant_.state();
+    if (s.slack && !slack_logged_) {
+      slack_logged_ = true;
+      std::snprintf(text_, sizeof text_, "a cable went slack (min tension %.4f N at rig time %.3f s): the rigid-cable "
+                    "model no longer holds, the rig's state is not trustworthy from here", s.tension.minCoeff(), s.time);
+      return text_;
+    }
+    if (s.fk_failed && !fk_logged_) {
+      fk_logged_ = true;
+      std::snprintf(text_, sizeof text_, "forward kinematics did not converge (residual %.3g m at rig time %.3f s)",
+                    s.fk_residual, s.time);
+      return text_;
+    }
+    return nullptr;
+  }
+
+ private:
+  plants::CableRobotPlant plant_;
+  bool slack_logged_ = false, fk_logged_ = false;
+  char text_[200] = {};
+};
+
+// The plant.cable_robot parameters of parabola.yaml's plant node, from the robot file's keys;
+// plus the load cells' true calibration (raw = offset + T / scale), which the robot file records
+// for the host's estimator.serial_board as well.
+struct IcasbotConfig {
+  plants::CableRobotPlantParams plant;
+  kinematics::Vector6d start;
+  std::vector<double> lc_offset, lc_scale;
+};
+
+IcasbotConfig read_icasbot(const BoardEmuOptions& o) {
+  CableRobotPlantParamsBinding binding;
+  std::vector<double> offset, scale;
+  ParamSchema schema;
+  binding.declare(schema);
+  schema.add("load_cell_offset", &offset, "raw ADC counts at zero load, per cable");
+  schema.add("load_cell_scale", &scale, "N per count, per cable");
+  char substep[64];
+  std::snprintf(substep, sizeof substep, "%.17g", o.substep);
+  std::string yaml =
+      "geometry: ${geometry}\n"
+      "platform: ${platform}\n"
+      "motors: ${motors}\n"
+      "load_cell_noise_std: ${load_cells.noise_std}\n"
+      "seed: ${load_cells.seed}\n"
+      "load_cell_offset: ${load_cells.offset}\n"
+      "load_cell_scale: ${load_cells.scale}\n"
+      "substep: " + std::string(substep) + "\n";
+  yaml += o.counts_per_rev_given ? "counts_per_rev: " + std::to_string(o.counts_per_rev) + "\n"
+                                 : std::string("counts_per_rev: ${encoders.counts_per_rev}\n");
+  bind_params_from_yaml(schema, yaml, o.robot, "board-emu --model icasbot");
+  IcasbotConfig c;
+  c.plant = binding.build();
+  c.start = binding.initial(c.plant);
+  if (offset.size() != 6 || scale.size() != 6)
+    throw std::invalid_argument(o.robot + ": load_cells.offset and load_cells.scale need 6 entries each (one per cable), got " +
+                                std::to_string(offset.size()) + " and " + std::to_string(scale.size()));
+  for (double k : scale)
+    if (!(k > 0)) throw std::invalid_argument(o.robot + ": load_cells.scale entries must be > 0 (N per count)");
+  c.lc_offset = o.lc_offset_given ? std::vector<double>(6, o.lc_offset) : offset;
+  c.lc_scale = o.lc_scale_given ? std::vector<double>(6, o.lc_scale) : scale;
+  return c;
+}
+
 struct Pending {
   std::uint64_t due_us;
   std::size_t size;
@@ -105,12 +230,19 @@ struct Pending {
 
 class Emulator {
  public:
-  explicit Emulator(const BoardEmuOptions& o) : o_(o), rng_(o.seed), fw_(capabilities(o)), encoder_({o.counts_per_rev, false}) {
-    for (int i = 0; i < o.motors; ++i) {
-      if (o.model == "drum")
-        channels_.push_back(std::make_unique<DrumChannel>(i, o.mass, o.drum_radius));
-      else
-        channels_.push_back(std::make_unique<DcMotorChannel>(o.supply_voltage, o.load_torque));
+  explicit Emulator(const BoardEmuOptions& o) : o_(o), rng_(o.seed), fw_(capabilities(o)) {
+    const int cells = fw_.capabilities().load_cells;
+    if (o.model == "icasbot") {
+      IcasbotConfig c = read_icasbot(o);
+      rig_ = std::make_unique<IcasbotRig>(c.plant, c.start);
+      lc_offset_ = c.lc_offset;
+      lc_scale_ = c.lc_scale;
+      lc_offset_.resize(static_cast<std::size_t>(std::max(cells, 6)), o.lc_offset);
+      lc_scale_.resize(static_cast<std::size_t>(std::max(cells, 6)), o.lc_scale);
+    } else {
+      rig_ = std::make_unique<ChannelRig>(o);
+      lc_offset_.assign(static_cast<std::size_t>(cells), o.lc_offset);
+      lc_scale_.assign(static_cast<std::size_t>(cells), o.lc_scale);
     }
   }
 
@@ -245,7 +377,11 @@ class Emulator {
       const Pending& p = h2b_.front();
       advance_to(p.due_us);
       fw_.receive(p.bytes, p.size, p.due_us);
-      for (int i = 0; i < o_.motors; ++i) max_duty_ = std::max(max_duty_, std::abs(static_cast<int>(fw_.outputs()[static_cast<std::size_t>(i)])));
+      for (int i = 0; i < o_.motors; ++i) {
+        const int v = fw_.outputs()[static_cast<std::size_t>(i)];
+        max_duty_ = std::max(max_duty_, std::abs(v));
+        if (std::abs(v) > std::abs(peak_duty_[static_cast<std::size_t>(i)])) peak_duty_[static_cast<std::size_t>(i)] = v;
+      }
       if (fw_.feedback_due(p.due_us)) fw_.send_feedback(sample(), p.due_us);  // sync mode
       collect_output(now);
       h2b_.pop_front();
@@ -255,19 +391,19 @@ class Emulator {
   void advance_to(std::uint64_t t_us) {
     if (t_us <= physics_us_) return;
     const double dt = (t_us - physics_us_) * 1e-6;
-    for (std::size_t i = 0; i < channels_.size(); ++i) channels_[i]->advance(board::duty_from_wire(fw_.outputs()[i]), dt);
+    rig_->advance(fw_.outputs().data(), dt);
     physics_us_ = t_us;
+    if (const char* w = rig_->warning()) log("board-emu: t=%.6f s: rig: %s", t_us * 1e-6, w);
   }
 
   board::SensorSample sample() {
     board::SensorSample s;
-    for (std::size_t i = 0; i < channels_.size(); ++i)
-      s.encoder[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(encoder_.quantise(channels_[i]->angle())));
+    for (int i = 0; i < o_.motors; ++i)
+      s.encoder[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(static_cast<std::uint32_t>(rig_->encoder(i)));
     std::normal_distribution<double> noise(0.0, 1.0);
     for (int j = 0; j < fw_.capabilities().load_cells; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
-      const double value = k < channels_.size() ? channels_[k]->load() : 0.0;
-      const double counts = o_.lc_offset + value / o_.lc_scale + (o_.lc_noise > 0 ? o_.lc_noise * noise(rng_) : 0.0);
+      const double counts = lc_offset_[k] + rig_->load(j) / lc_scale_[k] + (o_.lc_noise > 0 ? o_.lc_noise * noise(rng_) : 0.0);
       s.load_cell[k] = static_cast<std::int32_t>(std::clamp(std::round(counts), -8388608.0, 8388607.0));  // 24-bit ADC
     }
     return s;
@@ -315,11 +451,16 @@ class Emulator {
                  "board-emu: %s: time_s=%.3f h2b_frames=%llu h2b_dropped=%llu h2b_corrupted=%llu rx_frames=%llu "
                  "rx_crc_errors=%llu rx_header_errors=%llu rx_discarded=%llu b2h_frames=%llu b2h_dropped=%llu "
                  "b2h_corrupted=%llu line_overflow=%llu pty_full=%llu watchdog_trips=%u commands_rejected=%u "
-                 "max_duty=%d\n",
+                 "max_duty=%d",
                  what, now_us() * 1e-6, ull(h2b_frames_), ull(h2b_dropped_), ull(h2b_corrupted_), ull(r.frames),
                  ull(r.crc_errors), ull(r.header_errors + r.oversize), ull(r.discarded_bytes), ull(b2h_frames_),
                  ull(b2h_dropped_), ull(b2h_corrupted_), ull(line_overflow_), ull(pty_full_), h.watchdog_trips,
                  h.commands_rejected, max_duty_);
+    // Per channel: the encoder now and the largest-magnitude duty ever applied, signed (wire units).
+    for (int i = 0; i < o_.motors; ++i)
+      std::fprintf(stderr, " encoder.%d=%lld peak_duty.%d=%d", i, static_cast<long long>(rig_->encoder(i)), i,
+                   peak_duty_[static_cast<std::size_t>(i)]);
+    std::fputc('\n', stderr);
     std::fflush(stderr);
   }
   static unsigned long long ull(std::uint64_t v) { return static_cast<unsigned long long>(v); }
@@ -327,8 +468,8 @@ class Emulator {
   const BoardEmuOptions& o_;
   std::mt19937_64 rng_;
   board::BoardFirmware fw_;
-  estimation::Encoder encoder_;
-  std::vector<std::unique_ptr<Channel>> channels_;
+  std::unique_ptr<Rig> rig_;
+  std::vector<double> lc_offset_, lc_scale_;  // true load-cell calibration, per cell
   board::FrameParser wire_;
   std::deque<Pending> h2b_, b2h_;
   double h2b_free_us_ = 0, b2h_free_us_ = 0;
@@ -339,6 +480,7 @@ class Emulator {
   std::uint64_t b2h_frames_ = 0, b2h_dropped_ = 0, b2h_corrupted_ = 0;
   std::uint64_t line_overflow_ = 0, pty_full_ = 0, trips_logged_ = 0;
   int max_duty_ = 0;  // largest |duty| any output was set to (wire units)
+  std::array<int, board::kMaxBoardChannels> peak_duty_{};  // per output, signed
 };
 
 }  // namespace
@@ -352,11 +494,22 @@ CLI::App* add_board_emu_command(CLI::App& app, BoardEmuOptions& o) {
       "  servoflow board-emu --counts-per-rev 4096 > emu.out &   # then: dev=$(head -1 emu.out)\n"
       "  servoflow run graphs/examples/motor_pid.yaml --variant hw --mode realtime \\\n"
       "      --set driver.device=$dev --set estimator.device=$dev\n"
+      "The ICaSbot rig, for graphs/icasbot/parabola.yaml --variant hw:\n"
+      "  servoflow board-emu --model icasbot --robot graphs/icasbot/robot.yaml > emu.out &\n"
       "SIGUSR1 prints the counters (stats: key=value ...); SIGINT/SIGTERM end it.");
-  c->add_option("--motors", o.motors, "outputs with an encoder (and a load cell) each")->check(CLI::Range(1, 16));
+  c->add_option("--motors", o.motors, "outputs with an encoder (and a load cell) each (icasbot: 6)")
+      ->check(CLI::Range(1, 16))
+      ->each([&o](const std::string&) { o.motors_given = true; });
   c->add_option("--model", o.model, "dc_motor: the two-link paper's geared motor at duty x --supply-voltage; "
-                                    "drum: an ICaSbot drum motor (Tables 2, 3) lifting --mass")
-      ->check(CLI::IsMember({"dc_motor", "drum"}));
+                                    "drum: an ICaSbot drum motor (Tables 2, 3) lifting --mass; "
+                                    "icasbot: the whole six-cable ICaSbot of --robot (drums coupled through the platform, "
+                                    "load cells reading the cable tensions)")
+      ->check(CLI::IsMember({"dc_motor", "drum", "icasbot"}));
+  c->add_option("--robot", o.robot, "icasbot: the robot file (geometry, platform, motors, encoders, load_cells), "
+                                    "read as plant.cable_robot reads it, e.g. graphs/icasbot/robot.yaml")
+      ->check(CLI::ExistingFile);
+  c->add_option("--substep", o.substep, "icasbot: largest integration step of the rig, s (parabola.yaml's plant: 0.5 ms)")
+      ->check(CLI::Range(1e-6, 0.01));
   c->add_option("--baud", o.baud, "line rate: paces both directions (8N1) and bounds the FEEDBACK rate")
       ->check([](const std::string& s) {
         return board::SerialPort::baud_supported(std::atoi(s.c_str())) ? std::string() : "unsupported baud rate " + s;
@@ -373,22 +526,43 @@ CLI::App* add_board_emu_command(CLI::App& app, BoardEmuOptions& o) {
   c->add_option("--disconnect-after", o.disconnect_after, "seconds until the board goes away (the pty closes)");
   c->add_option("--seed", o.seed, "seed of the drop/corrupt/noise generator");
   c->add_option("--load-cells", o.load_cells, "load cells (default: one per motor)")->check(CLI::Range(0, 16));
-  c->add_option("--counts-per-rev", o.counts_per_rev, "encoder counts per revolution of the output shaft")
-      ->check(CLI::Range(1, 1 << 30));
+  c->add_option("--counts-per-rev", o.counts_per_rev,
+                "encoder counts per revolution of the output shaft (icasbot: default the robot file's)")
+      ->check(CLI::Range(1, 1 << 30))
+      ->each([&o](const std::string&) { o.counts_per_rev_given = true; });
   c->add_option("--supply-voltage", o.supply_voltage, "dc_motor: volts at full duty");
   c->add_option("--load-torque", o.load_torque, "dc_motor: constant load torque at the output, N m");
   c->add_option("--mass", o.mass, "drum: hanging mass per cable, kg");
   c->add_option("--drum-radius", o.drum_radius, "drum: radius the cable winds on, m")->check(CLI::PositiveNumber);
-  c->add_option("--lc-scale", o.lc_scale, "true load-cell sensitivity, N (or N m) per count")->check(CLI::PositiveNumber);
-  c->add_option("--lc-offset", o.lc_offset, "true load-cell zero, counts");
+  c->add_option("--lc-scale", o.lc_scale, "true load-cell sensitivity, N (or N m) per count (icasbot: default the "
+                                          "robot file's load_cells.scale, per cable)")
+      ->check(CLI::PositiveNumber)
+      ->each([&o](const std::string&) { o.lc_scale_given = true; });
+  c->add_option("--lc-offset", o.lc_offset, "true load-cell zero, counts (icasbot: default the robot file's load_cells.offset)")
+      ->each([&o](const std::string&) { o.lc_offset_given = true; });
   c->add_option("--lc-noise", o.lc_noise, "load-cell noise, counts RMS")->check(CLI::NonNegativeNumber);
   c->add_flag("--quiet", o.quiet, "no event log on stderr (the stats line is still printed)");
   c->add_flag("--fifo", o.fifo, "run at SCHED_FIFO priority 70 (needs CAP_SYS_NICE): keeps the board's timing on a loaded host");
   return c;
 }
 
-int run_board_emu(const BoardEmuOptions& o) {
+int run_board_emu(const BoardEmuOptions& options) {
+  BoardEmuOptions o = options;
   if (o.load_cells > 16) return kExitUsage;
+  if (o.model == "icasbot") {
+    if (o.robot.empty()) {
+      std::fprintf(stderr, "board-emu: --model icasbot needs --robot FILE (e.g. graphs/icasbot/robot.yaml)\n");
+      return kExitUsage;
+    }
+    if (o.motors_given && o.motors != 6) {
+      std::fprintf(stderr, "board-emu: --model icasbot has 6 motors (got --motors %d)\n", o.motors);
+      return kExitUsage;
+    }
+    o.motors = 6;
+  } else if (!o.robot.empty()) {
+    std::fprintf(stderr, "board-emu: --robot is for --model icasbot only (got --model %s)\n", o.model.c_str());
+    return kExitUsage;
+  }
   struct sigaction sa {};
   sa.sa_handler = on_stop;
   sigemptyset(&sa.sa_mask);

@@ -11,7 +11,10 @@ namespace servoflow::tools {
 
 struct BoardEmuOptions {
   int motors = 1;
-  std::string model = "dc_motor";
+  std::string model = "dc_motor";  // dc_motor | drum | icasbot
+  std::string robot;               // icasbot: the robot file (graphs/icasbot/robot.yaml)
+  double substep = 5.0e-4;         // icasbot: largest integration step, s (parabola.yaml's plant)
+  bool motors_given = false, counts_per_rev_given = false, lc_scale_given = false, lc_offset_given = false;
   int baud = 1000000;
   int watchdog_ms = 10000;      // the longest watchdog a CONFIG may ask for
   int feedback_hz = 10000;      // the fastest FEEDBACK rate a CONFIG may ask for

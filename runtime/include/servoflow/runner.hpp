@@ -4,9 +4,12 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace servoflow {
+
+class ParamSchema;
 
 enum ExitCode { kExitOk = 0, kExitError = 1, kExitUsage = 2 };
 
@@ -50,5 +53,28 @@ RunReport run_graph(const RunOptions& options);
 int check_graph(const GraphOptions& options);             // prints diagnostics; exit code
 int print_plugins(const std::string& name);               // "" = all
 int print_graph_dot(const GraphOptions& options, const std::string& out_file);
+
+// Every node of a graph (after variants and --set) with its parameters as bound, defaults
+// included, each value as the YAML text `servoflow plugins` prints. Builds the graph (plugins
+// loaded, configure() run) but activates nothing, so no hardware is opened. Throws
+// std::runtime_error (a GraphError) with every problem, as `servoflow check` prints them.
+struct NodeParameters {
+  std::string name, plugin, role;  // role: driver, estimator, plant, controller, ...
+  std::vector<std::pair<std::string, std::string>> values;  // key -> YAML text
+  const std::string* find(const std::string& key) const {
+    for (const auto& [k, v] : values)
+      if (k == key) return &v;
+    return nullptr;
+  }
+};
+std::vector<NodeParameters> graph_parameters(const GraphOptions& options);
+
+// Binds `params_yaml`, a YAML map written like a graph node's `params:`, onto `schema` with the
+// graph's strict rules and messages; its ${a.b} references resolve into the top-level keys of
+// `definitions_file` (and its includes), as in a graph that includes that file. `who` names the
+// user in messages ("board-emu --model icasbot"). Throws std::runtime_error (a GraphError) listing
+// every problem, each with file:line:col of the offending value.
+void bind_params_from_yaml(const ParamSchema& schema, const std::string& params_yaml, const std::string& definitions_file,
+                           const std::string& who);
 
 }  // namespace servoflow

@@ -1,0 +1,103 @@
+#pragma once
+// The parameters of the simulated ICaSbot (plant.cable_robot's `params:`): the robot file's
+// geometry, platform and motor tables plus the simulation settings, declared under the plant's keys
+// and turned into a plants::CableRobotPlantParams. Shared by the plant.cable_robot block and
+// `servoflow board-emu --model icasbot` (tools/servoflow/board_emu.cpp), so the emulated rig reads
+// the robot file exactly as the simulated one does. Header-only; build() throws ConfigError.
+
+#include <string>
+#include <vector>
+
+#include "cable_robot_params.hpp"
+#include "plants/cable_robot_plant.hpp"
+#include "pwm_map/pwm_regime.hpp"
+
+namespace servoflow {
+
+struct CableRobotPlantParamsBinding {
+  CableRobotParams robot;
+  CablePlatformParamsBinding platform;
+  std::vector<std::vector<double>> ss_up, ss_down, su_up, su_down;
+  double inertia = 3.0e-3;
+  double plant_mismatch = 1.0;
+  double substep = 2.0e-4;
+  int counts_per_rev = 2400;
+  double noise_std = 0.0;
+  int seed = 1;
+  std::vector<double> initial_pose;
+
+  CableRobotPlantParamsBinding()
+      : ss_up(rows(pwm_map::kIcasbotTable3, true)),
+        ss_down(rows(pwm_map::kIcasbotTable3, false)),
+        su_up(rows(pwm_map::kIcasbotTable2, true)),
+        su_down(rows(pwm_map::kIcasbotTable2, false)) {}
+
+  void declare(ParamSchema& s) {
+    robot.declare(s);
+    platform.declare(s);
+    s.add("motors.steady_state.up", &ss_up, "Table 3 upward rows [d, e, f, a, b] per motor: the torque-speed curves");
+    s.add("motors.steady_state.down", &ss_down, "Table 3 downward rows per motor");
+    s.add("motors.start_up.up", &su_up, "Table 2 upward rows per motor: a tau + b is the breakaway duty");
+    s.add("motors.start_up.down", &su_down, "Table 2 downward rows per motor");
+    s.add("motors.inertia", &inertia, "drum + reflected motor inertia at the drum", "kg*m^2");
+    s.add("plant_mismatch", &plant_mismatch, "the motors need this factor times the tables' PWM (1 = as calibrated)");
+    s.add("substep", &substep, "largest integration step inside a tick", "s");
+    s.add("counts_per_rev", &counts_per_rev, "drum encoder counts per revolution (600 lines x 4)");
+    s.add("load_cell_noise_std", &noise_std, "std of the Gaussian load-cell noise", "N");
+    s.add("seed", &seed, "seed of the load-cell noise (std::mt19937_64)");
+    s.add("initial_pose", &initial_pose, "pose at t = 0, at rest; empty = geometry.reference_pose", "m, rad");
+  }
+
+  plants::CableRobotPlantParams build() const {
+    plants::CableRobotPlantParams p;
+    p.geometry = robot.geometry();
+    if (p.geometry.cable_count() != 6)
+      throw ConfigError("geometry: the cable robot plant models exactly 6 cables, got " +
+                        std::to_string(p.geometry.cable_count()));
+    p.reference_pose = robot.reference();
+    p.platform = platform.build(robot.axis());
+    try {
+      const auto ss = pwm_map::pwm_tables_from_rows(ss_up, ss_down, "motors.steady_state");
+      const auto su = pwm_map::pwm_tables_from_rows(su_up, su_down, "motors.start_up");
+      if (ss.size() != 6 || su.size() != 6)
+        throw std::invalid_argument("motors: need 6 rows per table (one per drum), got " + std::to_string(ss.size()) +
+                                    " and " + std::to_string(su.size()));
+      for (std::size_t i = 0; i < 6; ++i) {
+        p.motors[i].steady_state = ss[i];
+        p.motors[i].start_up = su[i];
+        p.motors[i].inertia = inertia;
+        p.motors[i].plant_mismatch = plant_mismatch;
+      }
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+    p.substep = substep;
+    p.encoder_counts_per_rev = counts_per_rev;
+    p.load_cell_noise_std = noise_std;
+    p.seed = static_cast<std::uint64_t>(seed);
+    return p;
+  }
+
+  // initial_pose, or the reference pose when it is empty.
+  kinematics::Vector6d initial(const plants::CableRobotPlantParams& p) const {
+    if (initial_pose.empty()) return p.reference_pose;
+    try {
+      return kinematics::pose_from_list(initial_pose, "initial_pose");
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+  }
+
+ private:
+  static std::vector<std::vector<double>> rows(
+      const std::array<pwm_map::MotorPwmTable, pwm_map::kIcasbotMotorCount>& t, bool up) {
+    std::vector<std::vector<double>> out;
+    for (const auto& m : t) {
+      const auto& r = up ? m.up : m.down;
+      out.push_back({r.d, r.e, r.f, r.a, r.b});
+    }
+    return out;
+  }
+};
+
+}  // namespace servoflow
