@@ -43,6 +43,22 @@
 # The inverse dynamics' tau includes J beta_ddot_d with the drum inertia of the robot file and
 # c = 0 (viscous losses are inside Table 3's speed polynomial).
 #
+# Variant hw: the same graph on the rig through a motor-controller board (docs/board-protocol.md),
+# in realtime. The plant is the real robot; driver.serial_board replaces driver.sim (same ports:
+# command in, applied duty out on /icasbot/pwm) and the node `board` (estimator.serial_board) takes
+# the plant's place as the writer of /icasbot/sensors (encoder counts and load-cell tensions in N,
+# calibrated with the robot file's load_cells.offset/scale), so estimator.cable and everything
+# else run unchanged. Both board blocks name the device; set both (they share one connection), as
+# in graphs/examples/motor_pid.yaml:
+#   servoflow board-emu --model icasbot --robot graphs/icasbot/robot.yaml > emu.out &   # dev=$(head -1 emu.out)
+#   servoflow run graphs/icasbot/parabola.yaml --variant hw \
+#       --set driver.device=$dev --set board.device=$dev --record out/parabola_hw
+# FEEDBACK at 500 Hz (six encoders + six load cells, 85-byte frames: 43 % of 1 Mbaud), so the
+# sample the 100 Hz loop reads is at most ~3 ms old; the board's watchdog is 50 ms (5 control
+# periods); its overload protection zeroes every output above 10 N on any cable (5x the static
+# 2 N). The drums count from the board's power-up (zero_on_activate: false): the rig must be at
+# the reference pose (home) when the board starts, as estimator.cable assumes.
+#
 # Infeasible desired tensions (slack, ill-conditioned S_J) are logged once by dynamics.cable_inverse
 # and counted; a slack cable in the PLANT stops the run with a fault (see the blocks' headers).
 
@@ -190,6 +206,30 @@ variants:
             - [-0.02, 0.01, 1.02, 0.0, 0.0, 0.02]
             - [0.0, 0.0, 0.95, 0.0, 0.0, 0.0]
           blend: smooth
+  hw:
+    description: the ICaSbot on a motor-controller board (or servoflow board-emu --model icasbot), in realtime
+    clock: {mode: realtime}
+    nodes:
+      driver:
+        plugin: driver.serial_board
+        params: {device: /dev/ttyUSB0, baud: 1000000, channels: 6, min: -1.0, max: 1.0,
+                 watchdog_timeout: 50ms, feedback_timeout: 100ms}
+      plant: null
+      board:
+        plugin: estimator.serial_board
+        rate: 100Hz
+        params:
+          device: /dev/ttyUSB0
+          baud: 1000000
+          channels: 6
+          counts_per_rev: ${encoders.counts_per_rev}
+          load_cells: 6
+          load_cell_offset: ${load_cells.offset}
+          load_cell_scale: ${load_cells.scale}
+          overload: 10.0
+          feedback_rate: 500Hz
+          zero_on_activate: false
+        outputs: {sensors: /icasbot/sensors}
   step_200ms:
     description: the paper's 0.2 s control step (duty held 0.2 s); encoders still sampled at 100 Hz
     nodes:

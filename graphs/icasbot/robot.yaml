@@ -96,6 +96,12 @@ encoders:
   counts_per_rev: 2400
 
 # Load cells, one per cable (Section 3.1). Noise not published: 0.02 N (2 g) std is ASSUMED.
+# offset/scale: the calibration of each cell behind the board's 24-bit ADC, tension = (raw - offset)
+# * scale (docs/board-protocol.md, CONFIG). ASSUMED (no real rig here): the hw variant's
+# estimator.serial_board converts with them, and `servoflow board-emu --model icasbot` produces
+# raw = offset + T / scale with them; a real rig's calibration goes here.
 load_cells:
   noise_std: 0.02     # N
   seed: 7
+  offset: [81234, -40210, 12000, 5600, -7300, 30450]                 # raw counts at zero load
+  scale: [1.0e-4, 1.1e-4, 0.95e-4, 1.05e-4, 0.9e-4, 1.0e-4]          # N per count
