@@ -10,6 +10,7 @@
 
 #include "board_emu.hpp"
 #include "experiment_runner.hpp"
+#include "jog_command.hpp"
 #include "plot.hpp"
 #include "servoflow/monitor.hpp"
 #include "servoflow/runner.hpp"
@@ -152,6 +153,9 @@ int main(int argc, char** argv) {
   servoflow::tools::BoardEmuOptions emu;
   auto* emu_cmd = servoflow::tools::add_board_emu_command(app, emu);
 
+  servoflow::tools::JogOptions jog;
+  auto* jog_cmd = servoflow::tools::add_jog_command(app, jog);
+
   servoflow::ViewOptions view;
   auto* view_cmd = app.add_subcommand("view", "web page on this machine: the graphs on a domain and live plots of topics");
   add_domain(view_cmd, view);
@@ -199,6 +203,19 @@ int main(int argc, char** argv) {
     return servoflow::record_topics(rec);
   }
   if (*emu_cmd) return servoflow::tools::run_board_emu(emu);
+  if (*jog_cmd) {
+    std::string cl;
+    for (int i = 0; i < argc; ++i) cl += (i ? " " : "") + std::string(argv[i]);
+    bool realtime = false;
+    servoflow::RunReport r = servoflow::tools::run_jog(jog, cl, realtime);
+    if (r.exit_code != servoflow::kExitOk && r.wall_s == 0) {
+      std::fputs(r.message.c_str(), stderr);
+      if (!r.message.empty() && r.message.back() != '\n') std::fputc('\n', stderr);
+      return r.exit_code;
+    }
+    print_report(r, realtime);
+    return r.exit_code;
+  }
   if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   if (*exp_cmd) return servoflow::run_experiment(exp);
