@@ -31,6 +31,8 @@ using servoflow::test::slurp;
 const std::string kBin = SERVOFLOW_BINARY;
 const std::string kMotorPid = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/motor_pid.yaml";
 const std::string kJog = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/jog.yaml";
+const std::string kParabola = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/icasbot/parabola.yaml";
+const std::string kRobot = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/icasbot/robot.yaml";
 
 fs::path out_dir(const std::string& name) {
   fs::path d = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / name;
@@ -415,4 +417,251 @@ TEST(Hil, JogMovesOnlyTheJoggedChannel) {
   EXPECT_EQ(emu.stats("exit")["max_duty"], 1500);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The ICaSbot on the emulated rig (board-emu --model icasbot: the same CableRobotPlant, read from the
+// same robot file) against the lockstep simulation of graphs/icasbot/parabola.yaml, eq19, the whole
+// 5.69 s path. Compared at the 100 Hz control samples: the estimated pose (forward kinematics of the
+// encoder counts, what the controller sees) of both runs, each one's tracking error against the
+// reference, and the calibrated load cells.
+// Why they differ: (1) latency: in lockstep the controller reads the sensors of the very instant it
+// commands (zero delay); on the board the FEEDBACK it reads is 0-2 ms old (500 Hz stream) plus 0.85
+// ms on the line, and its COMMAND takes 0.17 ms plus the host's wake-up lateness, so the duty
+// changes ~0.5-3 ms later than in the sim; (2) sampling: the board samples on its own clock, so the
+// counts the 100 Hz estimator differentiates are not exactly 10 ms apart (speed noise); (3)
+// quantisation: the duty goes over the wire in 1e-4 steps, the load cells through the ADC (0.1 mN
+// per count, negligible), encoders are 2400 counts/rev in both (39 um of cable per count);
+// (4) the load-cell noise (0.02 N) is drawn from the same seed but at different instants. The rig's
+// integration steps are irregular (each board event) instead of the plant's 2 x 0.5 ms.
+// Measured on the shared 2-core VM (load ~2): sim max tracking error 0.192 cm, hw 0.193 cm, the two
+// estimated paths within 0.018 cm of each other (RMS 0.006 cm), mean tensions within 0.002 N.
+// Bounds: 0.1 cm between the paths (5x margin; the path spans 25 cm, the sim's own error is 0.19
+// cm), hw error within 1.25x the sim's + 0.03 cm, mean tensions within 0.02 N (a load-cell scale
+// off by 5 % would be 0.1 N). A run the machine starved (ticks > 10 ms late, FEEDBACK gaps > 10 ms)
+// is retried, as above (arrival gaps count beyond the 10 ms the 100 Hz host waits between reads);
+// if every attempt was starved, only the loose bounds are checked. Emulator and runner at
+// SCHED_FIFO, as in the motor_pid test: at normal priority on a loaded machine the board's stream
+// stalled for 30-40 ms and one run deviated by 0.26 cm.
+double pose_diff_cm(const servoflow::test::Csv& a, const servoflow::test::Csv& b, double t_end, int* compared) {
+  std::map<long, std::size_t> bt;
+  for (std::size_t i = 0; i < b.rows.size(); ++i) bt[std::lround(b.rows[i][0] * 1e6)] = i;
+  double worst = 0;
+  *compared = 0;
+  for (const auto& r : a.rows) {
+    if (r[0] > t_end) break;
+    auto it = bt.find(std::lround(r[0] * 1e6));
+    if (it == bt.end()) continue;
+    const auto& q = b.rows[it->second];
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::string c = "pose." + std::to_string(k);
+      const double d = r[static_cast<std::size_t>(a.column(c))] - q[static_cast<std::size_t>(b.column(c))];
+      d2 += d * d;
+    }
+    worst = std::max(worst, std::sqrt(d2) * 100);
+    ++*compared;
+  }
+  return worst;
+}
+
+std::vector<double> mean_load_cells(const servoflow::test::Csv& sensors) {
+  std::vector<double> m(6, 0.0);
+  for (const auto& r : sensors.rows)
+    for (int j = 0; j < 6; ++j) m[static_cast<std::size_t>(j)] += r[static_cast<std::size_t>(sensors.column("load_cells." + std::to_string(j)))];
+  for (double& v : m) v /= static_cast<double>(sensors.rows.size());
+  return m;
+}
+
+double max_jitter_ms_at(const std::string& err, const std::string& rate) {
+  std::smatch m;
+  if (!std::regex_search(err, m, std::regex(rate + R"( Hz +\d+ +\d+ +[0-9.]+ us +[0-9.]+ us +([0-9.]+) us)"))) return -1;
+  return std::stod(m[1]) * 1e-3;
+}
+
+TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
+  const fs::path sim_dir = out_dir("icasbot_sim");
+  Process sim({kBin, "run", kParabola, "--domain", "170", "--no-progress", "--record", sim_dir.string()});
+  ASSERT_EQ(sim.wait_exit(60000), 0) << sim.err();
+  const auto ref = read_csv(sim_dir / "icasbot.reference_pose.csv");
+  const auto sim_pose = read_csv(sim_dir / "icasbot.estimated_pose.csv");
+  int n = 0;
+  const double e_sim = pose_diff_cm(sim_pose, ref, 5.69, &n);
+  ASSERT_GT(n, 560);
+  const auto sim_lc = mean_load_cells(read_csv(sim_dir / "icasbot.sensors.csv"));
+
+  double diff = 0, e_hw = 0, late_ms = 1e9, lc_worst = 0;
+  std::string log;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    Emulator emu({"--fifo", "--model", "icasbot", "--robot", kRobot, "--seed", "3"});
+    ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+    const fs::path hw_dir = out_dir("icasbot_hw");
+    Process hw({kBin, "run", kParabola, "--variant", "hw", "--fifo", "--domain", "171", "--no-progress", "--record",
+                hw_dir.string(), "--set", "driver.device=" + emu.path, "--set", "board.device=" + emu.path, "--set",
+                "driver.feedback_timeout=2s", "--record-topic", "/icasbot/estimated_pose", "--record-topic",
+                "/icasbot/reference_pose", "--record-topic", "/icasbot/sensors", "--record-topic", "/icasbot/pwm"});
+    ASSERT_EQ(hw.wait_exit(60000), 0) << hw.err() << emu.proc.err();
+    emu.proc.signal(SIGTERM);
+    ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+    EXPECT_EQ(emu.stats("exit")["commands_rejected"], 0);
+    EXPECT_EQ(emu.proc.err().find("rig: a cable went slack"), std::string::npos) << emu.proc.err();
+    const auto hw_pose = read_csv(hw_dir / "icasbot.estimated_pose.csv");
+    const auto hw_ref = read_csv(hw_dir / "icasbot.reference_pose.csv");
+    int compared = 0;
+    const double d = pose_diff_cm(hw_pose, sim_pose, 5.69, &compared);
+    EXPECT_GT(compared, 560);
+    const double e = pose_diff_cm(hw_pose, hw_ref, 5.69, &compared);
+    const auto hw_lc = mean_load_cells(read_csv(hw_dir / "icasbot.sensors.csv"));
+    double lc = 0;
+    for (int j = 0; j < 6; ++j) lc = std::max(lc, std::abs(hw_lc[static_cast<std::size_t>(j)] - sim_lc[static_cast<std::size_t>(j)]));
+    const auto gaps = feedback_gaps_ms(hw.err());
+    // The host reads the line once per 10 ms tick, so arrival gaps start at 10 ms here.
+    const double late = std::max({max_jitter_ms_at(hw.err(), "100"), gaps.first, gaps.second - 10.0});
+    std::printf("icasbot attempt %d: max |p_hw - p_sim| = %.3f cm; max tracking error sim %.3f cm, hw %.3f cm; "
+                "mean tensions within %.4f N; worst stall %.1f ms (ticks %.1f, FEEDBACK board clock %.1f, arrival %.1f)\n",
+                attempt, d, e_sim, e, lc, late, max_jitter_ms_at(hw.err(), "100"), gaps.first, gaps.second);
+    if (late < late_ms) {
+      late_ms = late;
+      diff = d;
+      e_hw = e;
+      lc_worst = lc;
+      log = hw.err();
+    }
+    if (late >= 0 && late <= kStarvedMs) break;
+  }
+  ASSERT_GE(late_ms, 0) << "no realtime report in:\n" << log;
+  // Loose, always: the same path (the parabola spans 25 cm), the calibration right to 0.1 N.
+  EXPECT_LT(diff, 1.0) << log;
+  EXPECT_LT(lc_worst, 0.1) << log;
+  EXPECT_GT(e_hw, 0.5 * e_sim) << "suspiciously better than the zero-delay simulation";
+  if (late_ms <= kStarvedMs) {
+    EXPECT_LT(diff, 0.1) << log;
+    EXPECT_LT(e_hw, 1.25 * e_sim + 0.03) << log;
+    EXPECT_LT(lc_worst, 0.02) << log;
+  } else {
+    std::printf("every attempt was starved (best: %.1f ms late): strict bounds not checked\n", late_ms);
+  }
+}
+
+// `servoflow jog` on a six-drum board: +15 % on channel 3 winds drum 3 and nothing else; -15 %
+// unwinds it. The emulator's own counters (its encoders and the signed peak duty it applied per
+// channel) are the evidence, not the runner's recording.
+TEST(Hil, JogVerbMovesOnlyTheChosenChannelInTheChosenDirection) {
+  Emulator emu({"--motors", "6", "--model", "drum"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  auto jog = [&](const std::string& pwm, int domain, const std::string& record) {
+    std::vector<std::string> a = {kBin, "jog", "--variant", "hw", "--set", "driver.device=" + emu.path, "--set",
+                                  "estimator.device=" + emu.path, "--set", "driver.feedback_timeout=2s", "--channel", "3",
+                                  "--pwm", pwm, "--for", "0.5s", "--domain", std::to_string(domain), "--no-progress"};
+    if (!record.empty()) a.insert(a.end(), {"--record", record});
+    return a;
+  };
+  const fs::path dir = out_dir("jog_verb");
+  Process up(jog("15", 172, dir.string()));
+  ASSERT_EQ(up.wait_exit(20000), 0) << up.err();
+  EXPECT_NE(up.err().find("jog: channel 3 at +15 % for 0.5 s, then 0"), std::string::npos) << up.err();
+  EXPECT_NE(up.err().find("board watchdog 50 ms"), std::string::npos) << up.err();
+  const std::size_t mark = emu.proc.err().size();
+  emu.proc.signal(SIGUSR1);
+  ASSERT_TRUE(emu.proc.wait_for_stderr("board-emu: stats:", 5000, mark)) << emu.proc.err();
+  ASSERT_TRUE(emu.proc.wait_until([&] { return emu.proc.err().find('\n', emu.proc.err().find("board-emu: stats:", mark)) != std::string::npos; }, 5000));
+  auto s = emu.stats("stats");
+  const double wound = s["encoder.3"];
+  EXPECT_GT(wound, 50) << "drum 3 did not wind";
+  EXPECT_EQ(s["peak_duty.3"], 1500);
+  for (int i = 0; i < 6; ++i) {
+    if (i == 3) continue;
+    EXPECT_EQ(s["encoder." + std::to_string(i)], 0) << "drum " << i << " moved";
+    EXPECT_EQ(s["peak_duty." + std::to_string(i)], 0) << "channel " << i << " was driven";
+  }
+  // The recording agrees and ends at 0.
+  auto applied = read_csv(dir / "jog.applied.csv");
+  ASSERT_FALSE(applied.rows.empty());
+  EXPECT_EQ(applied.rows.back()[static_cast<std::size_t>(applied.column("value.3"))], 0.0);
+
+  Process down(jog("-15", 173, ""));
+  ASSERT_EQ(down.wait_exit(20000), 0) << down.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  s = emu.stats("exit");
+  EXPECT_LT(s["encoder.3"], wound - 50) << "drum 3 did not unwind";
+  for (int i = 0; i < 6; ++i)
+    if (i != 3) {
+      EXPECT_EQ(s["encoder." + std::to_string(i)], 0) << "drum " << i << " moved";
+    }
+  EXPECT_EQ(s["commands_rejected"], 0);
+}
+
+// Refusals happen before anything runs: the board hears nothing at all.
+TEST(Hil, JogVerbRefusesBadRequestsBeforeTheWire) {
+  Emulator emu({"--motors", "6", "--model", "drum"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  auto jog = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = {kBin, "jog", "--variant", "hw", "--set", "driver.device=" + emu.path, "--set",
+                                  "estimator.device=" + emu.path, "--domain", "174", "--no-progress"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  Process channel(jog({"--channel", "6", "--pwm", "10", "--for", "0.3"}));
+  EXPECT_EQ(channel.wait_exit(20000), 2) << channel.err();
+  EXPECT_NE(channel.err().find("--channel 6 does not exist: driver 'driver' (driver.serial_board) of "), std::string::npos)
+      << channel.err();
+  EXPECT_NE(channel.err().find("drives 6 channels, valid 0..5"), std::string::npos) << channel.err();
+  Process pwm(jog({"--channel", "3", "--pwm", "-50", "--for", "0.3"}));
+  EXPECT_EQ(pwm.wait_exit(20000), 2) << pwm.err();
+  EXPECT_NE(pwm.err().find("--pwm -50 % is beyond the limits [-30 %, 30 %] of driver 'driver'"), std::string::npos)
+      << pwm.err();
+  EXPECT_NE(pwm.err().find("refused, nothing was sent"), std::string::npos) << pwm.err();
+  Process when(jog({"--channel", "3", "--pwm", "10", "--for", "soon"}));
+  EXPECT_EQ(when.wait_exit(20000), 2) << when.err();
+  EXPECT_NE(when.err().find("--for 'soon': expected a duration"), std::string::npos) << when.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  auto s = emu.stats("exit");
+  EXPECT_EQ(s["h2b_frames"], 0) << "a refused jog talked to the board";
+  EXPECT_EQ(s["max_duty"], 0);
+}
+
+// --clamp jogs at the driver's limit instead, and says so.
+TEST(Hil, JogVerbClampsToTheDriverLimitWhenAsked) {
+  Emulator emu({"--motors", "6", "--model", "drum"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  Process run({kBin, "jog", "--variant", "hw", "--set", "driver.device=" + emu.path, "--set", "estimator.device=" + emu.path,
+               "--set", "driver.feedback_timeout=2s", "--domain", "175", "--no-progress", "--channel", "1", "--pwm", "80",
+               "--for", "0.3", "--clamp"});
+  ASSERT_EQ(run.wait_exit(20000), 0) << run.err();
+  EXPECT_NE(run.err().find("jog: --pwm 80 % is beyond the limits [-30 %, 30 %]"), std::string::npos) << run.err();
+  EXPECT_NE(run.err().find("clamped to 30 %"), std::string::npos) << run.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  auto s = emu.stats("exit");
+  EXPECT_EQ(s["max_duty"], 3000);
+  EXPECT_EQ(s["peak_duty.1"], 3000);
+  EXPECT_GT(s["encoder.1"], 0);
+}
+
+// Without a variant the jog is a dry run through driver.sim (lockstep): the applied command is
+// the jog on its channel for exactly the window (200 ticks of 1 ms), 0 elsewhere and after.
+TEST(Hil, JogVerbInSimulation) {
+  const fs::path dir = out_dir("jog_sim");
+  Process run({kBin, "jog", "--channel", "2", "--pwm", "-12", "--for", "200ms", "--domain", "176", "--no-progress",
+               "--record", dir.string()});
+  ASSERT_EQ(run.wait_exit(20000), 0) << run.err();
+  auto applied = read_csv(dir / "jog.applied.csv");
+  ASSERT_GT(applied.rows.size(), 400u);  // 0.2 s jog + 0.25 s tail at 1 kHz
+  int on = 0;
+  for (const auto& r : applied.rows) {
+    for (int i = 0; i < 6; ++i) {
+      const double v = r[static_cast<std::size_t>(applied.column("value." + std::to_string(i)))];
+      if (i == 2 && v != 0.0) {
+        EXPECT_DOUBLE_EQ(v, -0.12) << "t = " << r[0];
+        EXPECT_LT(r[0], 0.2 - 1e-9);
+        ++on;
+      } else {
+        EXPECT_EQ(v, 0.0) << "channel " << i << " at t = " << r[0];
+      }
+    }
+  }
+  EXPECT_EQ(on, 200);
+}
+
 }  // namespace
+
