@@ -1,4 +1,8 @@
 # Jog: an open-loop PWM duty on one board channel for a while, then 0; the encoders are recorded.
+# `servoflow jog` runs this graph (its default), after checking the channel and PWM against the driver:
+#   servoflow jog --variant hw --set driver.device=/dev/ttyUSB0 --set estimator.device=/dev/ttyUSB0 \
+#       --channel 3 --pwm 15 --for 2s --record out/jog
+# which is the same as
 #   servoflow run graphs/examples/jog.yaml --variant hw \
 #       --set driver.device=/dev/ttyUSB0 --set estimator.device=/dev/ttyUSB0 \
 #       --set jog.channel=3 --set jog.value=0.15 --set jog.duration=2s --record out/jog

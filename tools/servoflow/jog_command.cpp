@@ -168,7 +168,7 @@ RunReport run_jog(const JogOptions& o, const std::string& command_line, bool& re
   for (const std::string& s : {"channel=" + std::to_string(o.channel), "value=" + num(value), std::string("values=[]"),
                                std::string("start_time=0"), "duration=" + num(window)})
     r.sets.push_back(o.node + "." + s);
-  r.duration_s = window + o.tail_s;
+  r.duration_s = std::round((window + o.tail_s) * 1e6) * 1e-6;  // whole microseconds: "0.35 s", not 0.35000000000000003
   r.record_dir = o.record_dir;
   r.domain = o.domain;
   r.realtime_fifo = o.fifo;
