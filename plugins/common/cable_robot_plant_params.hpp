@@ -6,6 +6,7 @@
 // the robot file exactly as the simulated one does. Header-only; build() throws ConfigError.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cable_robot_params.hpp"
@@ -99,5 +100,18 @@ struct CableRobotPlantParamsBinding {
     return out;
   }
 };
+
+// plant.cable_robot's parameters as the ICaSbot graphs take them from the robot file
+// (graphs/icasbot/parabola.yaml's plant node, minus its simulation settings): key -> YAML value,
+// for bind_params_from_yaml with the robot file as definitions. `servoflow board-emu --model
+// icasbot` reads the rig with it; tests/plugins checks it against the graph's plant node.
+inline std::vector<std::pair<std::string, std::string>> robot_file_plant_params() {
+  return {{"geometry", "${geometry}"},
+          {"platform", "${platform}"},
+          {"motors", "${motors}"},
+          {"counts_per_rev", "${encoders.counts_per_rev}"},
+          {"load_cell_noise_std", "${load_cells.noise_std}"},
+          {"seed", "${load_cells.seed}"}};
+}
 
 }  // namespace servoflow

@@ -5,7 +5,9 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_plugins ${sources})
 # The ICaSbot graph test computes the continuous reference from the components (trajectory, kinematics).
-target_link_libraries(test_plugins PRIVATE servoflow::runtime servoflow::trajectory servoflow::kinematics GTest::gtest GTest::gtest_main)
+# test_robot_file builds the ICaSbot plant from the robot file (plants, pwm_map, dynamics).
+target_link_libraries(test_plugins PRIVATE servoflow::runtime servoflow::trajectory servoflow::kinematics servoflow::plants
+                      servoflow::pwm_map servoflow::dynamics GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_plugins PRIVATE
   SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/recordings")

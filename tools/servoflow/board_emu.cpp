@@ -197,17 +197,10 @@ IcasbotConfig read_icasbot(const BoardEmuOptions& o) {
   schema.add("load_cell_scale", &scale, "N per count, per cable");
   char substep[64];
   std::snprintf(substep, sizeof substep, "%.17g", o.substep);
-  std::string yaml =
-      "geometry: ${geometry}\n"
-      "platform: ${platform}\n"
-      "motors: ${motors}\n"
-      "load_cell_noise_std: ${load_cells.noise_std}\n"
-      "seed: ${load_cells.seed}\n"
-      "load_cell_offset: ${load_cells.offset}\n"
-      "load_cell_scale: ${load_cells.scale}\n"
-      "substep: " + std::string(substep) + "\n";
-  yaml += o.counts_per_rev_given ? "counts_per_rev: " + std::to_string(o.counts_per_rev) + "\n"
-                                 : std::string("counts_per_rev: ${encoders.counts_per_rev}\n");
+  std::string yaml = "substep: " + std::string(substep) + "\n" +
+                     "load_cell_offset: ${load_cells.offset}\nload_cell_scale: ${load_cells.scale}\n";
+  for (const auto& [key, value] : robot_file_plant_params())
+    yaml += key + ": " + (key == "counts_per_rev" && o.counts_per_rev_given ? std::to_string(o.counts_per_rev) : value) + "\n";
   bind_params_from_yaml(schema, yaml, o.robot, "board-emu --model icasbot");
   IcasbotConfig c;
   c.plant = binding.build();
