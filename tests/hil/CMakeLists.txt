@@ -1,6 +1,6 @@
 # Hardware-in-the-loop tests: `servoflow board-emu` on a pseudo-terminal stands in for the board,
 # `servoflow run --variant hw` drives it in realtime. Child processes and pipes only: every wait is
-# on a pipe or a process exit, bounded by a timeout. DDS domains 140-159.
+# on a pipe or a process exit, bounded by a timeout. DDS domains 140-159 and 170-179.
 add_executable(test_hil test_hil.cpp)
 target_link_libraries(test_hil PRIVATE servoflow::board GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_hil PRIVATE
