@@ -3,6 +3,8 @@
 
 #include <pthread.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -104,6 +106,7 @@ const SlotOps* slot_ops(MessageType t) {
 // no reader matched nothing is copied at all.
 class ObserverFeed {
  public:
+  static constexpr int kObserverFeedNice = 10;
   ObserverFeed() = default;
   ObserverFeed(const ObserverFeed&) = delete;
   ObserverFeed& operator=(const ObserverFeed&) = delete;
@@ -169,6 +172,9 @@ class ObserverFeed {
     }
   }
   void drain_loop() {
+    // Below the loop's priority (Linux: nice is per thread), so that on a small machine the loop
+    // preempts the sending rather than waiting for it.
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kObserverFeedNice);
     while (!stop_.load()) {
       drain();
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
