@@ -10,38 +10,25 @@
 #include <vector>
 
 #include "cable_robot_params.hpp"
+#include "drum_motor_params.hpp"
 #include "plants/cable_robot_plant.hpp"
-#include "pwm_map/pwm_regime.hpp"
 
 namespace servoflow {
 
 struct CableRobotPlantParamsBinding {
   CableRobotParams robot;
   CablePlatformParamsBinding platform;
-  std::vector<std::vector<double>> ss_up, ss_down, su_up, su_down;
-  double inertia = 3.0e-3;
-  double plant_mismatch = 1.0;
+  DrumMotorTablesBinding motors;
   double substep = 2.0e-4;
   int counts_per_rev = 2400;
   double noise_std = 0.0;
   int seed = 1;
   std::vector<double> initial_pose;
 
-  CableRobotPlantParamsBinding()
-      : ss_up(rows(pwm_map::kIcasbotTable3, true)),
-        ss_down(rows(pwm_map::kIcasbotTable3, false)),
-        su_up(rows(pwm_map::kIcasbotTable2, true)),
-        su_down(rows(pwm_map::kIcasbotTable2, false)) {}
-
   void declare(ParamSchema& s) {
     robot.declare(s);
     platform.declare(s);
-    s.add("motors.steady_state.up", &ss_up, "Table 3 upward rows [d, e, f, a, b] per motor: the torque-speed curves");
-    s.add("motors.steady_state.down", &ss_down, "Table 3 downward rows per motor");
-    s.add("motors.start_up.up", &su_up, "Table 2 upward rows per motor: a tau + b is the breakaway duty");
-    s.add("motors.start_up.down", &su_down, "Table 2 downward rows per motor");
-    s.add("motors.inertia", &inertia, "drum + reflected motor inertia at the drum", "kg*m^2");
-    s.add("plant_mismatch", &plant_mismatch, "the motors need this factor times the tables' PWM (1 = as calibrated)");
+    motors.declare(s);
     s.add("substep", &substep, "largest integration step inside a tick", "s");
     s.add("counts_per_rev", &counts_per_rev, "drum encoder counts per revolution (600 lines x 4)");
     s.add("load_cell_noise_std", &noise_std, "std of the Gaussian load-cell noise", "N");
@@ -57,21 +44,8 @@ struct CableRobotPlantParamsBinding {
                         std::to_string(p.geometry.cable_count()));
     p.reference_pose = robot.reference();
     p.platform = platform.build(robot.axis());
-    try {
-      const auto ss = pwm_map::pwm_tables_from_rows(ss_up, ss_down, "motors.steady_state");
-      const auto su = pwm_map::pwm_tables_from_rows(su_up, su_down, "motors.start_up");
-      if (ss.size() != 6 || su.size() != 6)
-        throw std::invalid_argument("motors: need 6 rows per table (one per drum), got " + std::to_string(ss.size()) +
-                                    " and " + std::to_string(su.size()));
-      for (std::size_t i = 0; i < 6; ++i) {
-        p.motors[i].steady_state = ss[i];
-        p.motors[i].start_up = su[i];
-        p.motors[i].inertia = inertia;
-        p.motors[i].plant_mismatch = plant_mismatch;
-      }
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(e.what());
-    }
+    const auto drums = motors.build(6, motor::DrumMotorParams{}.max_substep);
+    for (std::size_t i = 0; i < 6; ++i) p.motors[i] = drums[i];
     p.substep = substep;
     p.encoder_counts_per_rev = counts_per_rev;
     p.load_cell_noise_std = noise_std;
@@ -89,16 +63,6 @@ struct CableRobotPlantParamsBinding {
     }
   }
 
- private:
-  static std::vector<std::vector<double>> rows(
-      const std::array<pwm_map::MotorPwmTable, pwm_map::kIcasbotMotorCount>& t, bool up) {
-    std::vector<std::vector<double>> out;
-    for (const auto& m : t) {
-      const auto& r = up ? m.up : m.down;
-      out.push_back({r.d, r.e, r.f, r.a, r.b});
-    }
-    return out;
-  }
 };
 
 // plant.cable_robot's parameters as the ICaSbot graphs take them from the robot file

@@ -6,35 +6,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "pwm_map/pwm_regime.hpp"
-
 namespace servoflow {
-
-namespace {
-std::vector<std::vector<double>> rows(const std::array<pwm_map::MotorPwmTable, pwm_map::kIcasbotMotorCount>& t, bool up) {
-  std::vector<std::vector<double>> out;
-  for (const auto& m : t) {
-    const auto& p = up ? m.up : m.down;
-    out.push_back({p.d, p.e, p.f, p.a, p.b});
-  }
-  return out;
-}
-}  // namespace
-
-DrumLoadPlantBlock::DrumLoadPlantBlock()
-    : ss_up_(rows(pwm_map::kIcasbotTable3, true)),
-      ss_down_(rows(pwm_map::kIcasbotTable3, false)),
-      su_up_(rows(pwm_map::kIcasbotTable2, true)),
-      su_down_(rows(pwm_map::kIcasbotTable2, false)) {}
 
 void DrumLoadPlantBlock::declare_params(ParamSchema& s) {
   s.add("channels", &channels_, "number of drum motors, each with its own hanging mass");
-  s.add("motors.steady_state.up", &ss_up_, "Table 3 upward rows [d, e, f, a, b] per motor: the torque-speed curves");
-  s.add("motors.steady_state.down", &ss_down_, "Table 3 downward rows per motor");
-  s.add("motors.start_up.up", &su_up_, "Table 2 upward rows per motor: a tau + b is the breakaway duty");
-  s.add("motors.start_up.down", &su_down_, "Table 2 downward rows per motor");
-  s.add("motors.inertia", &inertia_, "drum + reflected motor inertia at the drum", "kg*m^2");
-  s.add("plant_mismatch", &plant_mismatch_, "the motors need this factor times the tables' PWM (1 = as calibrated)");
+  motors_.declare(s);
   s.add("mass", &mass_, "mass hanging on each drum's cable", "kg");
   s.add("drum_radius", &drum_radius_, "radius the cable winds on", "m");
   s.add("gravity", &gravity_, "gravitational acceleration", "m/s^2");
@@ -45,22 +21,9 @@ void DrumLoadPlantBlock::declare_params(ParamSchema& s) {
 void DrumLoadPlantBlock::configure(ConfigureContext& ctx) {
   if (channels_ < 1 || channels_ > kMaxChannels) throw ConfigError("channels must be 1.." + std::to_string(kMaxChannels));
   drums_.clear();
+  const auto motors = motors_.build(static_cast<std::size_t>(channels_), substep_);
   try {
-    const auto ss = pwm_map::pwm_tables_from_rows(ss_up_, ss_down_, "motors.steady_state");
-    const auto su = pwm_map::pwm_tables_from_rows(su_up_, su_down_, "motors.start_up");
-    if (ss.size() < static_cast<std::size_t>(channels_) || su.size() < static_cast<std::size_t>(channels_))
-      throw std::invalid_argument("motors: " + std::to_string(channels_) + " channels need as many rows per table, got " +
-                                  std::to_string(ss.size()) + " (steady_state) and " + std::to_string(su.size()) +
-                                  " (start_up)");
-    for (int i = 0; i < channels_; ++i) {
-      motor::DrumMotorParams p;
-      p.steady_state = ss[static_cast<std::size_t>(i)];
-      p.start_up = su[static_cast<std::size_t>(i)];
-      p.inertia = inertia_;
-      p.plant_mismatch = plant_mismatch_;
-      p.max_substep = substep_;
-      drums_.emplace_back(p, motor::HangingLoad{mass_, drum_radius_, gravity_});
-    }
+    for (const auto& p : motors) drums_.emplace_back(p, motor::HangingLoad{mass_, drum_radius_, gravity_});
     encoder_.emplace(estimation::EncoderConfig{counts_per_rev_, false});
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "../common/drum_motor_params.hpp"
 #include "estimation/encoder.hpp"
 #include "motor/hanging_load_drum.hpp"
 #include "servoflow/block.hpp"
@@ -22,7 +23,6 @@ namespace servoflow {
 
 class DrumLoadPlantBlock : public Block {
  public:
-  DrumLoadPlantBlock();
   Role role() const override { return Role::plant; }
   bool direct_feedthrough() const override { return false; }
   void declare_params(ParamSchema& s) override;
@@ -34,9 +34,7 @@ class DrumLoadPlantBlock : public Block {
   void publish();
 
   int channels_ = 6;
-  std::vector<std::vector<double>> ss_up_, ss_down_, su_up_, su_down_;
-  double inertia_ = 3.0e-3;
-  double plant_mismatch_ = 1.0;
+  DrumMotorTablesBinding motors_;  // motors.*, plant_mismatch
   double mass_ = 0.2, drum_radius_ = 0.015, gravity_ = 9.81;
   double substep_ = 1.0e-4;
   int counts_per_rev_ = 2400;
