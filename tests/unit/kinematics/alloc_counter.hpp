@@ -30,5 +30,10 @@ void* operator new(std::size_t size) {
   if (void* p = __real_malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
+// GCC 12 cannot see that the replaced operator new above mallocs, and warns that these frees
+// mismatch it where both are inlined into one caller.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
