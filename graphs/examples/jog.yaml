@@ -1,16 +1,17 @@
 # Jog: an open-loop PWM duty on one board channel for a while, then 0; the encoders are recorded.
 # `servoflow jog` runs this graph (its default), after checking the channel and PWM against the driver:
-#   servoflow jog --variant hw --set driver.device=/dev/ttyUSB0 --set estimator.device=/dev/ttyUSB0 \
+#   servoflow jog --variant hw --set board.device=/dev/ttyUSB0 \
 #       --channel 3 --pwm 15 --for 2s --record out/jog
 # which is the same as
 #   servoflow run graphs/examples/jog.yaml --variant hw \
-#       --set driver.device=/dev/ttyUSB0 --set estimator.device=/dev/ttyUSB0 \
+#       --set board.device=/dev/ttyUSB0 \
 #       --set jog.channel=3 --set jog.value=0.15 --set jog.duration=2s --record out/jog
 # Without a variant it is a dry run through driver.sim (same limits, no hardware). Limits: the
 # driver refuses any duty outside [min, max] (here ±0.3) before it reaches the wire, and stops the
 # run; the board's watchdog (50 ms) zeroes the outputs if this process dies mid-jog; at the end
 # of the run the driver sends 0. Channels are 0-based: channel 3 is the ICaSbot's motor 4.
 graph: jog
+include: [../icasbot/robot.yaml]   # for board.device / board.baud
 clock: {mode: lockstep, period: 1ms, duration: 2.5s}
 
 nodes:
@@ -31,9 +32,10 @@ variants:
     nodes:
       driver:
         plugin: driver.serial_board
-        params: {device: /dev/ttyUSB0, channels: 6, min: -0.3, max: 0.3, watchdog_timeout: 50ms}
+        params: {device: "${board.device}", baud: "${board.baud}", channels: 6, min: -0.3, max: 0.3,
+                 watchdog_timeout: 50ms}
       estimator:
         plugin: estimator.serial_board
-        params: {device: /dev/ttyUSB0, channels: 6, counts_per_rev: 2400, velocity_filter_hz: 50,
+        params: {device: "${board.device}", baud: "${board.baud}", channels: 6, counts_per_rev: 2400, velocity_filter_hz: 50,
                  feedback_rate: 200Hz}
         outputs: {sensors: /jog/sensors, estimate: /jog/estimate}

@@ -10,3 +10,10 @@ motors:
     gear_ratio: 0.02
 encoders:
   counts_per_rev: 4096
+
+# The motor-controller board the `hw` variants talk to (docs/board-protocol.md): one serial line
+# shared by the driver and the estimator. Point it at the real device or at `servoflow board-emu`
+# with one flag: --set board.device=/dev/ttyUSB0 (a definition, seen by every node that uses it).
+board:
+  device: /dev/ttyUSB0
+  baud: 1000000

@@ -9,7 +9,7 @@
 # blocks name the device; set both (they share one connection):
 #   dev=/dev/ttyUSB0   # or the path `servoflow board-emu --counts-per-rev 4096` prints
 #   servoflow run graphs/examples/motor_pid.yaml --variant hw \
-#       --set driver.device=$dev --set estimator.device=$dev
+#       --set board.device=$dev
 # (the variant switches the clock to realtime; the driver refuses to run faster than real time).
 graph: motor_pid
 include: [motor.yaml]
@@ -62,15 +62,15 @@ variants:
                  output_unit: "1"}
       driver:
         plugin: driver.serial_board
-        params: {device: /dev/ttyUSB0, baud: 1000000, channels: 1, min: -1.0, max: 1.0,
+        params: {device: "${board.device}", baud: "${board.baud}", channels: 1, min: -1.0, max: 1.0,
                  watchdog_timeout: 50ms, feedback_timeout: 100ms}
         outputs: {applied: /motor/duty}
       plant: null
       estimator:
         plugin: estimator.serial_board
         params:
-          device: /dev/ttyUSB0
-          baud: 1000000
+          device: ${board.device}
+          baud: ${board.baud}
           counts_per_rev: ${encoders.counts_per_rev}
           velocity_filter_hz: 200
           feedback_rate: 1kHz

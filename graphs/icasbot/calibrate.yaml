@@ -30,7 +30,7 @@
 #   hw          the real rig through a motor-controller board (apply it LAST: --variant load_460g
 #               --variant hw): driver.serial_board and estimator.serial_board replace driver.sim,
 #               the plant and estimator.encoder; realtime. Set the device on both blocks:
-#               --set driver.device=/dev/ttyUSB0 --set estimator.device=/dev/ttyUSB0, hang the
+#               --set board.device=/dev/ttyUSB0, hang the
 #               mass of the run (set sweep.load_mass to it if it is neither 200 nor 460 g). CABLE:
 #               on the sim motor this sweep pays out up to 5.3 m (200 g) / 8.0 m (460 g) of cable
 #               net (the fast downward steps outrun the upward ones), more than the rig has: on
@@ -104,10 +104,11 @@ variants:
       plant: null
       driver:
         plugin: driver.serial_board
-        params: {device: /dev/ttyUSB0, channels: 6, min: -0.45, max: 0.45, watchdog_timeout: 50ms}
+        params: {device: "${board.device}", baud: "${board.baud}", channels: 6, min: -0.45, max: 0.45,
+                 watchdog_timeout: 50ms}
       estimator:
         plugin: estimator.serial_board
-        params: {device: /dev/ttyUSB0, channels: 6, counts_per_rev: 2400, velocity_filter_hz: 20.0,
+        params: {device: "${board.device}", baud: "${board.baud}", channels: 6, counts_per_rev: 2400, velocity_filter_hz: 20.0,
                  load_cells: 6, feedback_rate: 200Hz}
         inputs: {sensors: null}
         outputs: {sensors: /calibration/sensors, estimate: /calibration/drum_state}

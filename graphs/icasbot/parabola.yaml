@@ -45,14 +45,14 @@
 #
 # Variant hw: the same graph on the rig through a motor-controller board (docs/board-protocol.md),
 # in realtime. The plant is the real robot; driver.serial_board replaces driver.sim (same ports:
-# command in, applied duty out on /icasbot/pwm) and the node `board` (estimator.serial_board) takes
+# command in, applied duty out on /icasbot/pwm) and the node `sensor_board` (estimator.serial_board) takes
 # the plant's place as the writer of /icasbot/sensors (encoder counts and load-cell tensions in N,
 # calibrated with the robot file's load_cells.offset/scale), so estimator.cable and everything
-# else run unchanged. Both board blocks name the device; set both (they share one connection), as
-# in graphs/examples/motor_pid.yaml:
+# else run unchanged. Both board blocks take the device from the robot file's board.device (they
+# share one connection), so one --set points them at the board:
 #   servoflow board-emu --model icasbot --robot graphs/icasbot/robot.yaml > emu.out &   # dev=$(head -1 emu.out)
 #   servoflow run graphs/icasbot/parabola.yaml --variant hw \
-#       --set driver.device=$dev --set board.device=$dev --record out/parabola_hw
+#       --set board.device=$dev --record out/parabola_hw
 # FEEDBACK at 500 Hz (six encoders + six load cells, 85-byte frames: 43 % of 1 Mbaud), so the
 # sample the 100 Hz loop reads is at most ~3 ms old; the board's watchdog is 50 ms (5 control
 # periods); its overload protection zeroes every output above 10 N on any cable (5x the static
@@ -212,15 +212,15 @@ variants:
     nodes:
       driver:
         plugin: driver.serial_board
-        params: {device: /dev/ttyUSB0, baud: 1000000, channels: 6, min: -1.0, max: 1.0,
+        params: {device: "${board.device}", baud: "${board.baud}", channels: 6, min: -1.0, max: 1.0,
                  watchdog_timeout: 50ms, feedback_timeout: 100ms}
       plant: null
-      board:
+      sensor_board:
         plugin: estimator.serial_board
         rate: 100Hz
         params:
-          device: /dev/ttyUSB0
-          baud: 1000000
+          device: ${board.device}
+          baud: ${board.baud}
           channels: 6
           counts_per_rev: ${encoders.counts_per_rev}
           load_cells: 6

@@ -105,3 +105,10 @@ load_cells:
   seed: 7
   offset: [81234, -40210, 12000, 5600, -7300, 30450]                 # raw counts at zero load
   scale: [1.0e-4, 1.1e-4, 0.95e-4, 1.05e-4, 0.9e-4, 1.0e-4]          # N per count
+
+# The motor-controller board the `hw` variants talk to (docs/board-protocol.md): one serial line
+# shared by the driver and the estimator. Point it at the real device or at `servoflow board-emu`
+# with one flag: --set board.device=/dev/ttyUSB0 (a definition, seen by every node that uses it).
+board:
+  device: /dev/ttyUSB0
+  baud: 1000000

@@ -312,12 +312,14 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
     apply_variant(var, "overlay " + std::to_string(i + 1));
   }
 
-  // --set overrides: node.param[.sub]=value or clock.key=value; values are YAML ("[1, 2]", "true").
+  // --set overrides: node.param[.sub]=value, clock.key=value, or def.key[.sub]=value for a
+  // definition of an included file (e.g. board.device in a robot file, which every node that
+  // refers to ${board.device} then sees); values are YAML ("[1, 2]", "true").
   for (const auto& s : options.sets) {
     auto eq = s.find('=');
     auto dot = s.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
-      diag.error({}, "", s, "--set expects node.param=value (or clock.key=value)");
+      diag.error({}, "", s, "--set expects node.param=value (or clock.key=value, or definition.key=value)");
       continue;
     }
     std::string head = s.substr(0, dot);
@@ -335,17 +337,35 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
       target.reset(root["clock"]);
     } else {
       const YAML::Node nodes = root["nodes"];
-      if (!nodes || !nodes.IsMap() || !nodes[head]) {
+      const bool is_node = nodes && nodes.IsMap() && nodes[head];
+      const bool is_definition = g.definitions.file_of_key.count(head) > 0;
+      if (is_node && is_definition) {
+        diag.error({}, head, s,
+                   "--set: '" + head + "' is both a node and a definition of " + g.definitions.file_of_key[head] +
+                       "; rename one of them");
+        continue;
+      }
+      if (!is_node && !is_definition) {
         std::vector<std::string> names;
         if (nodes && nodes.IsMap())
           for (auto it = nodes.begin(); it != nodes.end(); ++it) names.push_back(it->first.Scalar());
-        diag.error({}, head, s, "--set names no node '" + head + "'; " + valid_list(head, names));
+        for (const auto& [k, f] : g.definitions.file_of_key) names.push_back(k);
+        diag.error({}, head, s, "--set names no node or definition '" + head + "'; " + valid_list(head, names));
         continue;
       }
-      YAML::Node node;
-      node.reset(root["nodes"][head]);
-      if (!node["params"] || !node["params"].IsMap()) node["params"] = YAML::Node(YAML::NodeType::Map);
-      target.reset(node["params"]);
+      if (is_definition) {
+        target.reset(g.definitions.root[head]);
+        if (!target.IsMap()) {
+          diag.error({}, head, s, "--set: definition '" + head + "' of " + g.definitions.file_of_key[head] +
+                                      " is not a map; set the nodes that use it instead");
+          continue;
+        }
+      } else {
+        YAML::Node node;
+        node.reset(root["nodes"][head]);
+        if (!node["params"] || !node["params"].IsMap()) node["params"] = YAML::Node(YAML::NodeType::Map);
+        target.reset(node["params"]);
+      }
     }
     // Walk the dotted path, creating maps as needed.
     std::size_t start = 0;

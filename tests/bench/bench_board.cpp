@@ -125,7 +125,7 @@ int deadlines(bool fifo, double seconds) {
   servoflow::RunOptions o;
   o.graph_file = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/motor_pid.yaml";
   o.variants = {"hw"};
-  o.sets = {"driver.device=" + path, "estimator.device=" + path};
+  o.sets = {"board.device=" + path};
   o.mode = "realtime";
   o.duration_s = seconds;
   o.domain = 159;

@@ -70,7 +70,7 @@ std::vector<std::string> hw_run(const std::string& graph, const std::string& dev
   std::vector<std::string> a = {kBin,       "run",          graph,         "--variant",        "hw",
                                 "--mode",   "realtime",     "--duration",  std::to_string(duration),
                                 "--domain", std::to_string(domain),        "--no-progress",
-                                "--set",    "driver.device=" + device,     "--set", "estimator.device=" + device};
+                                "--set",    "board.device=" + device};
   if (!record.empty()) a.insert(a.end(), {"--record", record});
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
@@ -495,7 +495,7 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
     ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
     const fs::path hw_dir = out_dir("icasbot_hw");
     Process hw({kBin, "run", kParabola, "--variant", "hw", "--fifo", "--domain", "171", "--no-progress", "--record",
-                hw_dir.string(), "--set", "driver.device=" + emu.path, "--set", "board.device=" + emu.path, "--set",
+                hw_dir.string(), "--set", "board.device=" + emu.path, "--set",
                 "driver.feedback_timeout=2s", "--record-topic", "/icasbot/estimated_pose", "--record-topic",
                 "/icasbot/reference_pose", "--record-topic", "/icasbot/sensors", "--record-topic", "/icasbot/pwm"});
     ASSERT_EQ(hw.wait_exit(60000), 0) << hw.err() << emu.proc.err();
@@ -548,8 +548,8 @@ TEST(Hil, JogVerbMovesOnlyTheChosenChannelInTheChosenDirection) {
   Emulator emu({"--motors", "6", "--model", "drum"});
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
   auto jog = [&](const std::string& pwm, int domain, const std::string& record) {
-    std::vector<std::string> a = {kBin, "jog", "--variant", "hw", "--set", "driver.device=" + emu.path, "--set",
-                                  "estimator.device=" + emu.path, "--set", "driver.feedback_timeout=2s", "--channel", "3",
+    std::vector<std::string> a = {kBin, "jog", "--variant", "hw", "--set", "board.device=" + emu.path,
+                                  "--set", "driver.feedback_timeout=2s", "--channel", "3",
                                   "--pwm", pwm, "--for", "0.5s", "--domain", std::to_string(domain), "--no-progress"};
     if (!record.empty()) a.insert(a.end(), {"--record", record});
     return a;
@@ -595,8 +595,8 @@ TEST(Hil, JogVerbRefusesBadRequestsBeforeTheWire) {
   Emulator emu({"--motors", "6", "--model", "drum"});
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
   auto jog = [&](std::vector<std::string> extra) {
-    std::vector<std::string> a = {kBin, "jog", "--variant", "hw", "--set", "driver.device=" + emu.path, "--set",
-                                  "estimator.device=" + emu.path, "--domain", "174", "--no-progress"};
+    std::vector<std::string> a = {kBin, "jog", "--variant", "hw", "--set", "board.device=" + emu.path,
+                                  "--domain", "174", "--no-progress"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
@@ -624,7 +624,7 @@ TEST(Hil, JogVerbRefusesBadRequestsBeforeTheWire) {
 TEST(Hil, JogVerbClampsToTheDriverLimitWhenAsked) {
   Emulator emu({"--motors", "6", "--model", "drum"});
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
-  Process run({kBin, "jog", "--variant", "hw", "--set", "driver.device=" + emu.path, "--set", "estimator.device=" + emu.path,
+  Process run({kBin, "jog", "--variant", "hw", "--set", "board.device=" + emu.path,
                "--set", "driver.feedback_timeout=2s", "--domain", "175", "--no-progress", "--channel", "1", "--pwm", "80",
                "--for", "0.3", "--clamp"});
   ASSERT_EQ(run.wait_exit(20000), 0) << run.err();

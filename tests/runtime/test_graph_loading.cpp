@@ -179,12 +179,41 @@ TEST(GraphLoader, SetOverridesAreYamlTyped) {
     load_graph(f.string(), LoadOptions{{}, {"gg.gain=1"}, {}});
     FAIL();
   } catch (const GraphError& e) {
-    EXPECT_NE(std::string(e.what()).find("--set names no node 'gg'; did you mean 'g'?"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--set names no node or definition 'gg'; did you mean 'g'?"), std::string::npos)
+        << e.what();
   }
   // An override that is the wrong type is reported as coming from the command line.
   std::string text = errors_of(f.string(), LoadOptions{{}, {"g.gain=high"}, {}});
   EXPECT_NE(text.find("<command line>: error: node 'g': key 'gain': expected number, found 'high'"), std::string::npos)
       << text;
+}
+
+// --set on a definition of an included file (robot.gain): every node that refers to it sees the
+// new value; a node and a definition of the same name, or a definition that is not a map, are
+// refused with a message saying so.
+TEST(GraphLoader, SetOverridesADefinitionForEveryNodeThatUsesIt) {
+  fs::path f = write_temp("good.yaml", kGood);
+  GraphSpec g = load_graph(f.string(), LoadOptions{{}, {"robot.gain=9", "robot.extra.deep=1"}, {}});
+  EXPECT_EQ(g.definitions.root["robot"]["gain"].as<double>(), 9.0);
+  EXPECT_EQ(g.definitions.root["robot"]["extra"]["deep"].as<int>(), 1);
+  EXPECT_EQ(g.definitions.root["robot"]["offset"].as<double>(), 0.25) << "siblings survive";
+  EXPECT_EQ(errors_of(f.string(), LoadOptions{{}, {"robot.gain=9"}, {}}), "");
+  // The node binds the overridden definition: a wrong type there is an error of node g.
+  std::string text = errors_of(f.string(), LoadOptions{{}, {"robot.gain=high"}, {}});
+  EXPECT_NE(text.find("node 'g'"), std::string::npos) << text;
+  EXPECT_NE(text.find("'high'"), std::string::npos) << text;
+
+  fs::path clash = write_temp("clash.yaml", std::string(kGood) + R"(
+  robot:
+    nodes:
+      robot: {plugin: test.source, outputs: {out: /r}}
+)");
+  try {
+    load_graph(clash.string(), LoadOptions{{"robot"}, {"robot.gain=2"}, {}});
+    FAIL() << "expected an error";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("'robot' is both a node and a definition of"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GraphLoader, DurationsAndRates) {

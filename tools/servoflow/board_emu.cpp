@@ -486,7 +486,7 @@ CLI::App* add_board_emu_command(CLI::App& app, BoardEmuOptions& o) {
       "device to use:\n"
       "  servoflow board-emu --counts-per-rev 4096 > emu.out &   # then: dev=$(head -1 emu.out)\n"
       "  servoflow run graphs/examples/motor_pid.yaml --variant hw --mode realtime \\\n"
-      "      --set driver.device=$dev --set estimator.device=$dev\n"
+      "      --set board.device=$dev\n"
       "The ICaSbot rig, for graphs/icasbot/parabola.yaml --variant hw:\n"
       "  servoflow board-emu --model icasbot --robot graphs/icasbot/robot.yaml > emu.out &\n"
       "SIGUSR1 prints the counters (stats: key=value ...); SIGINT/SIGTERM end it.");

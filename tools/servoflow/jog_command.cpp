@@ -66,11 +66,11 @@ CLI::App* add_jog_command(CLI::App& app, JogOptions& o) {
       "Examples:\n"
       "  servoflow jog --channel 3 --pwm 15 --for 2s                 # dry run through driver.sim\n"
       "  servoflow board-emu --motors 6 --model drum > emu.out &     # dev=$(head -1 emu.out)\n"
-      "  servoflow jog --variant hw --set driver.device=$dev --set estimator.device=$dev \\\n"
+      "  servoflow jog --variant hw --set board.device=$dev \\\n"
       "      --channel 3 --pwm 15 --for 2s --record out/jog");
   c->add_option("--graph,-g", o.graph, "the jog graph (default: graphs/examples/jog.yaml)")->check(CLI::ExistingFile);
   c->add_option("--variant,-V", o.variants, "apply a named variant of the graph (hw: the board)");
-  c->add_option("--set,-s", o.sets, "override a parameter: node.param=value (e.g. driver.device=/dev/ttyUSB0)");
+  c->add_option("--set,-s", o.sets, "override a parameter: node.param=value, or a definition (e.g. board.device=/dev/ttyUSB0)");
   c->add_option("--channel,-c", o.channel, "the output to drive, 0-based (channel 3 is the ICaSbot's motor 4)")->required();
   c->add_option("--pwm,-p", o.pwm_percent, "signed duty in percent of full PWM (the sign is the direction)")->required();
   c->add_option("--for,-t", o.for_text, "how long: 2s, 500ms, 1.5 (seconds)");
