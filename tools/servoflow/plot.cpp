@@ -1,4 +1,5 @@
 #include "plot.hpp"
+#include "temp_dir.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -176,11 +177,7 @@ void put(std::string& out, double v) {
 
 class TempDir {
  public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "servoflow_plot_XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error(std::string("cannot make a temporary folder: ") + std::strerror(errno));
-    path_ = tmpl;
-  }
+  TempDir() : path_(tools::make_temp_dir("servoflow_plot_")) {}
   ~TempDir() {
     std::error_code ec;
     fs::remove_all(path_, ec);

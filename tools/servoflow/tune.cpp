@@ -1,6 +1,7 @@
 // servoflow tune; see tune.hpp.
 
 #include "tune.hpp"
+#include "temp_dir.hpp"
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -163,10 +164,7 @@ class Runner {
       keep_ = true;
       root_ = fs::path(o.out_dir) / "runs";
     } else {
-      char tmpl[] = "/tmp/servoflow_tune_XXXXXX";
-      const char* d = mkdtemp(tmpl);
-      if (!d) throw std::runtime_error("cannot create a temporary folder for the runs' recordings");
-      root_ = d;
+      root_ = tools::make_temp_dir("servoflow_tune_");  // the runs' recordings, removed at the end
     }
     fs::create_directories(root_);
   }
