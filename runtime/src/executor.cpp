@@ -19,6 +19,7 @@
 #include <map>
 #include <set>
 #include <thread>
+#include <type_traits>
 
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
@@ -59,15 +60,14 @@ struct SlotOps {
   bool (*finite)(const SlotBase& s);
 };
 
-template <class T> bool all_finite(const T& m);
-template <> bool all_finite(const JointState& m) {
-  return m.position.allFinite() && m.velocity.allFinite() && m.acceleration.allFinite() && m.effort.allFinite();
+// Integer fields (encoder counts) are finite by construction.
+template <class T> bool all_finite(const T& m) {
+  bool ok = true;
+  for_each_field(m, [&ok](const char*, const auto& v, FieldSize) {
+    if constexpr (std::is_floating_point_v<typename std::decay_t<decltype(v)>::Scalar>) ok = ok && v.allFinite();
+  });
+  return ok;
 }
-template <> bool all_finite(const TaskState& m) {
-  return m.pose.allFinite() && m.twist.allFinite() && m.acceleration.allFinite();
-}
-template <> bool all_finite(const ActuatorCommand& m) { return m.value.allFinite(); }
-template <> bool all_finite(const SensorFrame& m) { return m.load_cells.allFinite(); }
 
 template <class T> const SlotOps* ops_for() {
   static const SlotOps ops{
@@ -88,13 +88,7 @@ template <class T> const SlotOps* ops_for() {
 }
 
 const SlotOps* slot_ops(MessageType t) {
-  switch (t) {
-    case MessageType::joint_state: return ops_for<JointState>();
-    case MessageType::task_state: return ops_for<TaskState>();
-    case MessageType::actuator_command: return ops_for<ActuatorCommand>();
-    case MessageType::sensor_frame: return ops_for<SensorFrame>();
-  }
-  return nullptr;
+  return visit_message_type(t, [](auto tag) { return ops_for<typename decltype(tag)::type>(); });
 }
 
 // Realtime runs hand the samples of topics that no other process of the graph reads (so every

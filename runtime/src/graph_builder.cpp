@@ -87,7 +87,7 @@ std::vector<std::string> port_names(const std::vector<DeclaredPort>& ports) {
 
 std::string describe_port(const PortSpec& s) {
   std::string text = std::string(message_type_name(s.type)) + "[" + std::to_string(s.size) + "]";
-  if (s.type == MessageType::sensor_frame) text += "+" + std::to_string(s.aux_size) + " load cells";
+  if (message_has_aux(s.type)) text += "+" + std::to_string(s.aux_size) + " load cells";
   return text + " in " + canonical_unit(s.unit);
 }
 
@@ -227,7 +227,7 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
         diag.error(where, reader.spec->name, key,
                    "type mismatch on " + t.name + ": '" + writer + "' writes " + message_type_name(w.type) +
                        ", this input takes " + message_type_name(in.spec.type));
-      } else if (w.size != in.spec.size || (w.type == MessageType::sensor_frame && w.aux_size != in.spec.aux_size)) {
+      } else if (w.size != in.spec.size || (message_has_aux(w.type) && w.aux_size != in.spec.aux_size)) {
         diag.error(where, reader.spec->name, key,
                    "size mismatch on " + t.name + ": '" + writer + "' writes " + describe_port(w) +
                        ", this input takes " + describe_port(in.spec));

@@ -63,28 +63,23 @@ void yield_cpu_to_graph(int nice) {
 }
 
 std::unique_ptr<SlotBase> make_slot(MessageType t) {
-  switch (t) {
-    case MessageType::joint_state: return std::make_unique<Slot<JointState>>();
-    case MessageType::task_state: return std::make_unique<Slot<TaskState>>();
-    case MessageType::actuator_command: return std::make_unique<Slot<ActuatorCommand>>();
-    case MessageType::sensor_frame: return std::make_unique<Slot<SensorFrame>>();
-  }
-  return nullptr;
+  return visit_message_type(t, [](auto tag) -> std::unique_ptr<SlotBase> {
+    return std::make_unique<Slot<typename decltype(tag)::type>>();
+  });
 }
 
+// The first channel-sized and the first auxiliary field give the port's sizes.
 void sizes_of(MessageType t, const SlotBase& s, int& size, int& aux) {
-  aux = 0;
-  switch (t) {
-    case MessageType::joint_state: size = static_cast<int>(static_cast<const Slot<JointState>&>(s).value.position.size()); break;
-    case MessageType::task_state: size = static_cast<int>(static_cast<const Slot<TaskState>&>(s).value.pose.size()); break;
-    case MessageType::actuator_command:
-      size = static_cast<int>(static_cast<const Slot<ActuatorCommand>&>(s).value.value.size());
-      break;
-    case MessageType::sensor_frame:
-      size = static_cast<int>(static_cast<const Slot<SensorFrame>&>(s).value.encoder_counts.size());
-      aux = static_cast<int>(static_cast<const Slot<SensorFrame>&>(s).value.load_cells.size());
-      break;
-  }
+  size = -1;
+  aux = -1;
+  visit_message_type(t, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    for_each_field(static_cast<const Slot<T>&>(s).value, [&](const char*, const auto& v, FieldSize kind) {
+      int& n = kind == FieldSize::aux ? aux : size;
+      if (n < 0) n = static_cast<int>(v.size());
+    });
+  });
+  if (aux < 0) aux = 0;
 }
 
 QosSpec observer_qos() {

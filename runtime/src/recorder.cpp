@@ -26,41 +26,20 @@ void append_number(std::string& out, double v) {
 }
 
 void field_names(MessageType type, int size, int aux, std::vector<std::string>& out) {
-  switch (type) {
-    case MessageType::joint_state:
-      for (const char* f : {"position", "velocity", "acceleration", "effort"}) names(out, f, size);
-      break;
-    case MessageType::task_state:
-      for (const char* f : {"pose", "twist", "acceleration"}) names(out, f, size);
-      break;
-    case MessageType::actuator_command: names(out, "value", size); break;
-    case MessageType::sensor_frame:
-      names(out, "encoder_counts", size);
-      names(out, "load_cells", aux);
-      break;
-  }
+  visit_message_type(type, [&](auto tag) {
+    typename decltype(tag)::type m;
+    for_each_field(m, [&](const char* field, const auto&, FieldSize kind) {
+      names(out, field, kind == FieldSize::aux ? aux : size);
+    });
+  });
 }
 
 void field_values(MessageType type, const SlotBase& slot, std::vector<double>& out) {
   out.clear();
-  switch (type) {
-    case MessageType::joint_state: {
-      const auto& m = static_cast<const Slot<JointState>&>(slot).value;
-      push_all(out, m.position); push_all(out, m.velocity); push_all(out, m.acceleration); push_all(out, m.effort);
-      break;
-    }
-    case MessageType::task_state: {
-      const auto& m = static_cast<const Slot<TaskState>&>(slot).value;
-      push_all(out, m.pose); push_all(out, m.twist); push_all(out, m.acceleration);
-      break;
-    }
-    case MessageType::actuator_command: push_all(out, static_cast<const Slot<ActuatorCommand>&>(slot).value.value); break;
-    case MessageType::sensor_frame: {
-      const auto& m = static_cast<const Slot<SensorFrame>&>(slot).value;
-      push_all(out, m.encoder_counts); push_all(out, m.load_cells);
-      break;
-    }
-  }
+  visit_message_type(type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    for_each_field(static_cast<const Slot<T>&>(slot).value, [&](const char*, const auto& v, FieldSize) { push_all(out, v); });
+  });
 }
 
 Recorder::Recorder(std::string dir) : dir_(std::move(dir)) { std::filesystem::create_directories(dir_); }

@@ -59,7 +59,7 @@ namespace {
 
 std::string port_line(const PortSpec& p) {
   std::string s = "    " + p.name + ": " + message_type_name(p.type) + "[" + std::to_string(p.size) + "]";
-  if (p.type == MessageType::sensor_frame) s += " + " + std::to_string(p.aux_size) + " load cells";
+  if (message_has_aux(p.type)) s += " + " + std::to_string(p.aux_size) + " load cells";
   s += "  (" + canonical_unit(p.unit) + ")";
   if (!p.required) s += " optional";
   return s + "  " + p.description;

@@ -86,14 +86,15 @@ void from_wire(const msg::SensorFrame& d, SensorFrame& s) {
   from_seq(d.load_cells(), s.load_cells);
 }
 
+// The generated wire type of each message type (fastddsgen names them after the IDL structs).
 template <class T> struct WireOf;
-template <> struct WireOf<JointState> { using type = msg::JointState; using pubsub = msg::JointStatePubSubType; };
-template <> struct WireOf<TaskState> { using type = msg::TaskState; using pubsub = msg::TaskStatePubSubType; };
-template <> struct WireOf<ActuatorCommand> {
-  using type = msg::ActuatorCommand;
-  using pubsub = msg::ActuatorCommandPubSubType;
-};
-template <> struct WireOf<SensorFrame> { using type = msg::SensorFrame; using pubsub = msg::SensorFramePubSubType; };
+#define SERVOFLOW_WIRE_OF_(T, e)         \
+  template <> struct WireOf<T> {         \
+    using type = msg::T;                 \
+    using pubsub = msg::T##PubSubType;   \
+  };
+SERVOFLOW_MESSAGE_TYPES(SERVOFLOW_WIRE_OF_)
+#undef SERVOFLOW_WIRE_OF_
 
 void set_unit(msg::ActuatorCommand& d, const std::string& unit) { d.unit(unit.substr(0, 7)); }
 template <class W> void set_unit(W&, const std::string&) {}
@@ -443,13 +444,11 @@ Transport::Transport(int domain, const std::string& participant_name, bool disco
   impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
       domain, pqos, impl_->discovery.get(), fdds::StatusMask::none());
   if (!impl_->participant) throw std::runtime_error("DDS: cannot create a participant on domain " + std::to_string(domain));
-  for (fdds::TypeSupport ts : {fdds::TypeSupport(new msg::JointStatePubSubType()),
-                              fdds::TypeSupport(new msg::TaskStatePubSubType()),
-                              fdds::TypeSupport(new msg::ActuatorCommandPubSubType()),
-                              fdds::TypeSupport(new msg::SensorFramePubSubType()),
-                              fdds::TypeSupport(new msg::SyncTokenPubSubType())}) {
-    ts.register_type(impl_->participant);
-  }
+  for (MessageType t : kMessageTypes)
+    visit_message_type(t, [&](auto tag) {
+      fdds::TypeSupport(new typename WireOf<typename decltype(tag)::type>::pubsub()).register_type(impl_->participant);
+    });
+  fdds::TypeSupport(new msg::SyncTokenPubSubType()).register_type(impl_->participant);
   impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
 }
@@ -469,8 +468,7 @@ std::string Transport::graph_topic_name(const std::string& dds_topic) {
 }
 
 bool Transport::message_type_of(const std::string& type_name, MessageType& out) {
-  for (MessageType t : {MessageType::joint_state, MessageType::task_state, MessageType::actuator_command,
-                        MessageType::sensor_frame})
+  for (MessageType t : kMessageTypes)
     if (type_name == dds_type_name(t)) {
       out = t;
       return true;
@@ -489,25 +487,16 @@ std::string Transport::dds_type_name(MessageType type) {
 std::unique_ptr<TopicWriter> Transport::make_writer(const std::string& topic, MessageType type, const QosSpec& qos,
                                                     const std::string& source, const std::string& unit) {
   fdds::Topic* t = impl_->topic(dds_topic_name(topic), dds_type_name(type));
-  switch (type) {
-    case MessageType::joint_state: return std::make_unique<TypedWriter<JointState>>(impl_->publisher, t, qos, source, unit);
-    case MessageType::task_state: return std::make_unique<TypedWriter<TaskState>>(impl_->publisher, t, qos, source, unit);
-    case MessageType::actuator_command:
-      return std::make_unique<TypedWriter<ActuatorCommand>>(impl_->publisher, t, qos, source, unit);
-    case MessageType::sensor_frame: return std::make_unique<TypedWriter<SensorFrame>>(impl_->publisher, t, qos, source, unit);
-  }
-  return nullptr;
+  return visit_message_type(type, [&](auto tag) -> std::unique_ptr<TopicWriter> {
+    return std::make_unique<TypedWriter<typename decltype(tag)::type>>(impl_->publisher, t, qos, source, unit);
+  });
 }
 
 std::unique_ptr<TopicReader> Transport::make_reader(const std::string& topic, MessageType type, const QosSpec& qos) {
   fdds::Topic* t = impl_->topic(dds_topic_name(topic), dds_type_name(type));
-  switch (type) {
-    case MessageType::joint_state: return std::make_unique<TypedReader<JointState>>(impl_->subscriber, t, qos);
-    case MessageType::task_state: return std::make_unique<TypedReader<TaskState>>(impl_->subscriber, t, qos);
-    case MessageType::actuator_command: return std::make_unique<TypedReader<ActuatorCommand>>(impl_->subscriber, t, qos);
-    case MessageType::sensor_frame: return std::make_unique<TypedReader<SensorFrame>>(impl_->subscriber, t, qos);
-  }
-  return nullptr;
+  return visit_message_type(type, [&](auto tag) -> std::unique_ptr<TopicReader> {
+    return std::make_unique<TypedReader<typename decltype(tag)::type>>(impl_->subscriber, t, qos);
+  });
 }
 
 std::unique_ptr<SyncChannel> Transport::make_sync(const std::string& graph_name) {
