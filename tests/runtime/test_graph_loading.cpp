@@ -3,6 +3,7 @@
 // variants, overrides and includes applied.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -68,7 +69,8 @@ INSTANTIATE_TEST_SUITE_P(Files, BadGraph, ::testing::ValuesIn(bad_files()), [](c
 });
 
 fs::path write_temp(const std::string& name, const std::string& text) {
-  fs::path dir = fs::temp_directory_path() / "servoflow_test_graphs";
+  // Per process: parallel tests (and other checkouts' test runs) write files of the same names.
+  fs::path dir = fs::temp_directory_path() / ("servoflow_test_graphs_" + std::to_string(getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / name) << text;
   return dir / name;
