@@ -61,3 +61,11 @@ target_compile_definitions(servoflow_runtime PRIVATE
   SERVOFLOW_BUILD_VIEW_DIR="${SERVOFLOW_VIEW_BUILD_DIR}"
   SERVOFLOW_INSTALL_VIEW_DIR="${CMAKE_INSTALL_PREFIX}/share/servoflow/view")
 add_library(servoflow::runtime ALIAS servoflow_runtime)
+
+# --- The block harness (servoflow/testing/block_harness.hpp): the runtime's loader and binder
+# around one block. Static, because its allocation counter must be part of the test executable
+# (it interposes malloc for every library of the process).
+add_library(servoflow_testing STATIC testing/block_harness.cpp testing/allocation_counter.cpp)
+target_include_directories(servoflow_testing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(servoflow_testing PUBLIC servoflow_runtime PRIVATE yaml-cpp)
+add_library(servoflow::testing ALIAS servoflow_testing)

@@ -403,24 +403,35 @@ void bind_params(const ParamSchema& schema, const NodeSpec& node, const GraphSpe
   Binder(schema, node, graph, diag).run();
 }
 
-void bind_params_from_yaml(const ParamSchema& schema, const std::string& params_yaml, const std::string& definitions_file,
-                           const std::string& who) {
-  Diagnostics diag;
+void bind_params_text(const ParamSchema& schema, const std::string& params_yaml, const ParamsSource& source,
+                      Diagnostics& diag) {
   GraphSpec g;
-  g.file = who;
-  g.definitions = load_definitions(definitions_file, diag);
-  if (!diag.ok()) throw GraphError(diag);
+  g.file = source.file;
+  if (!source.definitions_file.empty()) {
+    g.definitions = load_definitions(source.definitions_file, diag);
+    if (!diag.ok()) return;
+  }
   NodeSpec n;
-  n.name = who;
-  n.plugin = who;
-  n.where = {definitions_file, 0, 0};
+  n.name = source.node;
+  n.plugin = source.plugin;
+  n.where = source.where;
   try {
     n.params = YAML::Load(params_yaml);
   } catch (const YAML::Exception& e) {
-    diag.error({who, 0, 0}, who, "", "bad parameter map: " + e.msg);
-    throw GraphError(diag);
+    diag.error({source.file, e.mark.line + 1, e.mark.column + 1}, source.node, "", "bad parameter map: " + e.msg);
+    return;
+  }
+  if (n.params && !n.params.IsMap() && !n.params.IsNull()) {
+    diag.error(location_of(source.file, n.params), source.node, "", "parameters must be a map of key: value");
+    return;
   }
   bind_params(schema, n, g, diag);
+}
+
+void bind_params_from_yaml(const ParamSchema& schema, const std::string& params_yaml, const std::string& definitions_file,
+                           const std::string& who) {
+  Diagnostics diag;
+  bind_params_text(schema, params_yaml, ParamsSource{who, who, who, definitions_file, {definitions_file, 0, 0}}, diag);
   if (!diag.ok()) throw GraphError(diag);
 }
 

@@ -6,6 +6,7 @@
 //   test.fault    passes in through; returns a fault from t >= at
 //   test.throw    passes in through; throws from t >= at
 //   test.nan      out = NaN from t >= at
+//   test.alloc    out = in, allocating `allocations` times per step (for the harness's counter)
 
 #include <cmath>
 #include <limits>
@@ -104,9 +105,35 @@ class Nan : public Gain {
   }
 };
 
+// Allocates through operator new (std::vector) and through malloc (a dynamic Eigen vector).
+class Alloc : public Gain {
+ public:
+  void declare_params(ParamSchema& s) override {
+    Gain::declare_params(s);
+    s.add("allocations", &allocations_, "heap allocations per step: the first by new, the rest by malloc")
+        .non_negative();
+  }
+  Status special(const StepContext&) override {
+    if (allocations_ > 0) {
+      std::vector<double> v(8, 1.0);
+      sink_ += v[3];
+    }
+    for (int i = 1; i < allocations_; ++i) {
+      Eigen::VectorXd x = Eigen::VectorXd::Constant(32, 1.0);
+      sink_ += x.sum();
+    }
+    return Status::ok();
+  }
+
+ private:
+  int allocations_ = 0;
+  double sink_ = 0.0;
+};
+
 }  // namespace
 }  // namespace servoflow
 
+SERVOFLOW_REGISTER_BLOCK(servoflow::Alloc, "test.alloc", "passes in through, allocating on every step")
 SERVOFLOW_REGISTER_BLOCK(servoflow::Source, "test.source", "ramp source")
 SERVOFLOW_REGISTER_BLOCK(servoflow::Gain, "test.gain", "gain, direct feedthrough")
 SERVOFLOW_REGISTER_BLOCK(servoflow::Delay, "test.delay", "one-tick delay, no direct feedthrough")

@@ -1,0 +1,48 @@
+#pragma once
+// Helpers shared by the block tests: the harness on the build's plugins, and messages filled
+// from lists.
+
+#include <gtest/gtest.h>
+
+#include <time.h>
+
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+#include "servoflow/testing/block_harness.hpp"
+
+namespace servoflow::test {
+
+using testing::BlockHarness;
+
+inline BlockHarness plugin_block(const std::string& name) { return BlockHarness::load(name, {SERVOFLOW_PLUGIN_DIR}); }
+
+// A message for `port` with the given values on the first entries of `field`.
+template <class V> void fill(V& v, std::initializer_list<double> values) {
+  int i = 0;
+  for (double x : values) v[i++] = static_cast<typename V::Scalar>(x);
+}
+
+// `servoflow board-emu ARGS` on a pseudo-terminal; `device` is its path ("" if it did not start).
+struct BoardEmulator {
+  explicit BoardEmulator(std::vector<std::string> args)
+      : proc([&] {
+          args.insert(args.begin(), {SERVOFLOW_BINARY, "board-emu"});
+          return args;
+        }()) {
+    if (!proc.wait_for_stdout_line(device, 10000)) device.clear();
+  }
+  Process proc;
+  std::string device;
+};
+
+// Seconds on the monotonic clock: a board block refuses a t ahead of the wall clock.
+inline double wall_s() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace servoflow::test
