@@ -35,8 +35,11 @@ if(NOT SERVOFLOW_COMPONENTS_ONLY)
   find_package(CLI11 REQUIRED)
   find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
   find_package(Threads REQUIRED)
+  find_package(OpenSSL 3 REQUIRED)   # servoflow security: credentials made and checked with libcrypto
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # servoflow view (Debian's split build)
+  pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)  # MCAP chunk compression
+  find_package(ZLIB REQUIRED)  # MCAP's CRC-32
   # servoflow view's page (tools/view/ plus uPlot from npm) is assembled here at build time.
   set(SERVOFLOW_VIEW_BUILD_DIR ${CMAKE_BINARY_DIR}/share/servoflow/view)
   add_subdirectory(runtime)

@@ -8,10 +8,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
 
 #include "graph_spec.hpp"
+#include "dds_address.hpp"
+#include "yaml_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -92,7 +93,8 @@ bool parse_rate_period_ns(const std::string& text, std::int64_t& ns) {
 namespace {
 
 const std::vector<std::string> kGraphKeys = {"graph", "description", "include", "clock", "nodes",
-                                             "variants", "processes", "qos", "topics", "domain"};
+                                             "variants", "processes", "qos", "topics", "domain",
+                                             "discovery", "security"};
 const std::vector<std::string> kNodeKeys = {"plugin", "params", "inputs", "outputs", "rate",
                                             "period", "description"};
 const std::vector<std::string> kClockKeys = {"mode", "period", "duration"};
@@ -103,14 +105,70 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-// The commonest YAML trap in graph files: ${ref} inside a {flow: map} must be quoted.
-std::string flow_hint(const std::string& path, int line0) {
-  std::ifstream in(path);
-  std::string line;
-  for (int i = 0; i <= line0 + 1 && std::getline(in, line); ++i)
-    if (i >= line0 - 1 && line.find("${") != std::string::npos && line.find('{') < line.find("${"))
-      return " (a ${...} reference inside { } must be quoted: \"${a.b}\", or use block style)";
-  return "";
+void parse_discovery(const YAML::Node& d, const std::string& path, GraphSpec& g, Diagnostics& diag) {
+  if (!d.IsMap()) {
+    diag.error(location_of(path, d), "", "discovery", "expected a map {server: ADDR:PORT}");
+    return;
+  }
+  for (const auto& kv : d) {
+    const YAML::Node k = kv.first, v = kv.second;
+    if (k.Scalar() != "server") {
+      diag.error(location_of(path, k), "", "discovery." + k.Scalar(),
+                 "unknown key; " + valid_list(k.Scalar(), std::vector<std::string>{"server"}));
+      continue;
+    }
+    std::vector<YAML::Node> items;
+    if (v.IsSequence())
+      for (std::size_t i = 0; i < v.size(); ++i) items.push_back(v[i]);
+    else items.push_back(v);
+    for (const YAML::Node& e : items) {
+      if (!e.IsScalar()) {
+        diag.error(location_of(path, e), "", "discovery.server", "expected IPv4[:PORT] or a list of them");
+        continue;
+      }
+      try {
+        parse_discovery_server(e.Scalar());
+        g.discovery_servers.push_back(e.Scalar());
+      } catch (const std::invalid_argument& ex) {
+        diag.error(location_of(path, e), "", "discovery.server", ex.what());
+      }
+    }
+  }
+}
+
+void parse_security(const YAML::Node& s, const std::string& path, GraphSpec& g, Diagnostics& diag) {
+  if (!s.IsMap()) {
+    diag.error(location_of(path, s), "", "security", "expected a map {dir: FOLDER}");
+    return;
+  }
+  for (const auto& kv : s) {
+    const YAML::Node k = kv.first, v = kv.second;
+    if (k.Scalar() != "dir") {
+      diag.error(location_of(path, k), "", "security." + k.Scalar(),
+                 "unknown key; " + valid_list(k.Scalar(), std::vector<std::string>{"dir"}));
+    } else if (!v.IsScalar()) {
+      diag.error(location_of(path, v), "", "security.dir", "expected a folder made by `servoflow security init`");
+    } else {
+      std::filesystem::path dir = v.Scalar();
+      if (dir.is_relative()) dir = std::filesystem::path(path).parent_path() / dir;
+      g.security_dir = dir.lexically_normal().string();
+    }
+  }
+}
+
+// discovery: {server: "10.0.0.1:11811"} (or a list) and security: {dir: FOLDER} (relative to
+// the graph file). The addresses are checked here so a typo is reported at its line.
+void parse_network(const YAML::Node& root, const std::string& path, GraphSpec& g, Diagnostics& diag) {
+  if (const YAML::Node d = root["discovery"]) parse_discovery(d, path, g, diag);
+  if (const YAML::Node s = root["security"]) parse_security(s, path, g, diag);
+}
+
+// The name an include cycle is detected by. Never throws: a name the file system refuses (too
+// long, a loop of symlinks) is kept as written, and reading it then reports the reason.
+std::string canonical_name(const std::string& path) {
+  std::error_code ec;
+  fs::path p = fs::weakly_canonical(path, ec);
+  return ec ? path : p.string();
 }
 
 class Loader {
@@ -118,24 +176,15 @@ class Loader {
   explicit Loader(Diagnostics& d) : diag_(d) {}
 
   YAML::Node load_file(const std::string& path, const SourceLocation& from) {
-    if (!fs::exists(path)) {
-      diag_.error(from, "", "", "cannot open '" + path + "': no such file");
-      return {};
-    }
-    try {
-      return YAML::LoadFile(path);
-    } catch (const YAML::ParserException& e) {
-      diag_.error({path, e.mark.line + 1, e.mark.column + 1}, "", "", "YAML syntax: " + e.msg + flow_hint(path, e.mark.line));
-    } catch (const YAML::BadFile&) {
-      diag_.error(from, "", "", "cannot read '" + path + "'");
-    }
-    return {};
+    YAML::Node doc;
+    if (!load_yaml_file(path, from, doc, diag_)) return {};
+    return doc;
   }
 
   // Merges the top-level keys of `path` (and what it includes) into the definitions.
   void load_include(const std::string& path, const SourceLocation& from, Definitions& defs,
                     std::set<std::string>& stack) {
-    std::string canonical = fs::weakly_canonical(path).string();
+    std::string canonical = canonical_name(path);
     if (stack.count(canonical)) {
       diag_.error(from, "", "include", "include cycle through '" + path + "'");
       return;
@@ -150,7 +199,11 @@ class Loader {
     stack.insert(canonical);
     if (root["include"]) includes_of(path, root["include"], defs, stack);
     for (auto it = root.begin(); it != root.end(); ++it) {
-      std::string key = it->first.as<std::string>();
+      if (!it->first.IsScalar()) {
+        diag_.error(location_of(path, it->first), "", "", "a definition's name must be a plain word");
+        continue;
+      }
+      std::string key = it->first.Scalar();
       if (key == "include") continue;
       defs.root[key] = it->second;
       defs.file_of_key[key] = path;
@@ -200,8 +253,8 @@ YAML::Node unmarked_copy(const YAML::Node& n) {
 // Overlay `src` onto `dst` (maps merge key by key, null removes, anything else replaces).
 void overlay(YAML::Node dst, const YAML::Node& src) {
   for (auto it = src.begin(); it != src.end(); ++it) {
-    std::string key = it->first.as<std::string>();
-    const YAML::Node& value = it->second;
+    std::string key = it->first.Scalar();  // complex keys are refused where the maps are checked
+    const YAML::Node value = it->second;  // a copy: it-> is a temporary proxy
     if (value.IsNull()) {
       dst.remove(key);
     } else if (value.IsMap() && dst[key] && dst[key].IsMap()) {
@@ -240,7 +293,9 @@ Definitions load_definitions(const std::string& path, Diagnostics& diag) {
   return defs;
 }
 
-GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
+namespace {
+
+GraphSpec load_graph_checked(const std::string& path, const LoadOptions& options) {
   Diagnostics diag;
   Loader loader(diag);
   GraphSpec g;
@@ -253,14 +308,16 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
   }
 
   for (auto it = root.begin(); it != root.end(); ++it) {
-    std::string key = it->first.as<std::string>();
-    if (!contains(kGraphKeys, key))
+    std::string key = it->first.Scalar();
+    if (!it->first.IsScalar())
+      diag.error(location_of(path, it->first), "", "", "a top-level key must be a plain word; " + valid_list("", kGraphKeys));
+    else if (!contains(kGraphKeys, key))
       diag.error(location_of(path, it->first), "", key,
                  "unknown top-level key; " + valid_list(key, kGraphKeys) +
                      " (robot descriptions go in an included file)");
   }
 
-  std::set<std::string> stack{fs::weakly_canonical(path).string()};
+  std::set<std::string> stack{canonical_name(path)};
   if (root["include"]) loader.includes_of(path, root["include"], g.definitions, stack);
 
   // Variants, in the order given; then overlays (variant bodies given by a program, e.g. the
@@ -334,6 +391,10 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
     YAML::Node target;
     if (head == "clock") {
       if (!root["clock"]) root["clock"] = YAML::Node(YAML::NodeType::Map);
+      if (!root["clock"].IsMap()) {
+        diag.error(location_of(path, root["clock"]), "", s, "--set: the graph's clock is not a map {mode, period, duration}");
+        continue;
+      }
       target.reset(root["clock"]);
     } else {
       const YAML::Node nodes = root["nodes"];
@@ -363,6 +424,10 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
       } else {
         YAML::Node node;
         node.reset(root["nodes"][head]);
+        if (!node.IsMap()) {
+          diag.error(location_of(path, node), head, s, "--set: node '" + head + "' is not a map {plugin, params, ...}");
+          continue;
+        }
         if (!node["params"] || !node["params"].IsMap()) node["params"] = YAML::Node(YAML::NodeType::Map);
         target.reset(node["params"]);
       }
@@ -392,7 +457,7 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
     } else {
       for (auto it = clock.begin(); it != clock.end(); ++it) {
         std::string key = it->first.Scalar();
-        const YAML::Node& v = it->second;
+        const YAML::Node v = it->second;  // a copy: it-> is a temporary proxy
         SourceLocation where = location_of(path, v);
         if (key == "mode") {
           std::string m = v.IsScalar() ? v.Scalar() : "";
@@ -416,11 +481,14 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
   if (const YAML::Node d = root["domain"]) {
     try {
       g.domain = d.as<int>();
-      if (g.domain < 0 || g.domain > 232) throw YAML::Exception(d.Mark(), "range");
+      if (g.domain < 0 || g.domain > kMaxDomainId) throw YAML::Exception(d.Mark(), "range");
     } catch (const YAML::Exception&) {
-      diag.error(location_of(path, d), "", "domain", "expected a DDS domain id 0..232");
+      diag.error(location_of(path, d), "", "domain",
+                 "expected a DDS domain id 0.." + std::to_string(kMaxDomainId) + ", found '" +
+                     (d.IsScalar() ? d.Scalar() : std::string("a non-scalar")) + "'");
     }
   }
+  parse_network(root, path, g, diag);
 
   auto parse_qos = [&](const YAML::Node& q, const std::string& ctx, QosSpec& out) {
     if (!q.IsMap()) {
@@ -457,7 +525,7 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
     else
       for (auto it = topics.begin(); it != topics.end(); ++it) {
         QosSpec q = g.default_qos;
-        const YAML::Node& t = it->second;
+        const YAML::Node t = it->second;  // a copy: it-> is a temporary proxy
         if (t.IsMap() && t["qos"]) parse_qos(t["qos"], "topics." + it->first.Scalar() + ".qos", q);
         else diag.error(location_of(path, t), "", "topics." + it->first.Scalar(), "expected {qos: {...}}");
         g.topic_qos[it->first.Scalar()] = q;
@@ -473,7 +541,7 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
       NodeSpec n;
       n.name = it->first.Scalar();
       n.where = location_of(path, it->first);
-      const YAML::Node& body = it->second;
+      const YAML::Node body = it->second;  // a copy: it-> is a temporary proxy
       if (!body.IsMap()) {
         diag.error(n.where, n.name, "", "a node must be a map with at least 'plugin'");
         continue;
@@ -534,11 +602,12 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
       for (auto it = procs.begin(); it != procs.end(); ++it) {
         std::string proc = it->first.Scalar();
         std::vector<std::string> members;
-        if (!it->second.IsSequence()) {
-          diag.error(location_of(path, it->second), "", "processes." + proc, "expected a list of node names");
+        const YAML::Node list = it->second;  // a copy: it-> is a temporary proxy
+        if (!list.IsSequence()) {
+          diag.error(location_of(path, list), "", "processes." + proc, "expected a list of node names");
           continue;
         }
-        for (const auto& m : it->second) {
+        for (const auto& m : list) {
           std::string node = m.Scalar();
           if (!g.find_node(node)) {
             std::vector<std::string> names;
@@ -561,6 +630,20 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
 
   if (!diag.ok()) throw GraphError(diag);
   return g;
+}
+
+}  // namespace
+
+GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
+  try {
+    return load_graph_checked(path, options);
+  } catch (const YAML::Exception& e) {
+    // A shape the checks above missed (what the loader's fuzz target hunts for) is still one
+    // error naming the file, never an escaped exception.
+    Diagnostics diag;
+    diag.error({path, e.mark.line + 1, e.mark.column + 1}, "", "", kUnexpectedStructure + e.msg);
+    throw GraphError(diag);
+  }
 }
 
 }  // namespace servoflow

@@ -82,6 +82,14 @@ void sizes_of(MessageType t, const SlotBase& s, int& size, int& aux) {
   if (aux < 0) aux = 0;
 }
 
+NetworkConfig observer_network(const MonitorOptions& opt) {
+  NetworkConfig n;
+  n.discovery_servers = opt.discovery_servers;
+  n.security_dir = opt.security_dir;
+  n.identity = "observer";
+  return n;
+}
+
 QosSpec observer_qos() {
   QosSpec q;
   q.reliable = false;
@@ -134,7 +142,7 @@ bool find_topic_type(Transport& t, const std::string& topic, double wait_s, Mess
 int print_topics(const MonitorOptions& opt, double measure_s) {
   monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
-  Transport t(opt.domain, "servoflow/monitor/topics", true);
+  Transport t(opt.domain, "servoflow/monitor/topics", true, monitor::observer_network(opt));
   std::this_thread::sleep_for(std::chrono::duration<double>(opt.discovery_s));
   auto endpoints = t.discovered();
   struct Row {
@@ -187,7 +195,7 @@ int print_topics(const MonitorOptions& opt, double measure_s) {
 int echo_topic(const EchoOptions& opt) {
   monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
-  Transport t(opt.domain, "servoflow/monitor/echo", true);
+  Transport t(opt.domain, "servoflow/monitor/echo", true, monitor::observer_network(opt));
   MessageType type;
   if (!find_topic_type(t, opt.topic, std::max(opt.discovery_s, 5.0), type)) return kExitError;
   auto reader = t.make_reader(opt.topic, type, observer_qos());
@@ -257,7 +265,7 @@ int echo_topic(const EchoOptions& opt) {
 int hz_topic(const HzOptions& opt) {
   monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
-  Transport t(opt.domain, "servoflow/monitor/hz", true);
+  Transport t(opt.domain, "servoflow/monitor/hz", true, monitor::observer_network(opt));
   MessageType type;
   if (!find_topic_type(t, opt.topic, std::max(opt.discovery_s, 5.0), type)) return kExitError;
   auto reader = t.make_reader(opt.topic, type, observer_qos());
@@ -308,7 +316,7 @@ int hz_topic(const HzOptions& opt) {
 int record_topics(const RecordOptions& opt) {
   monitor::yield_cpu_to_graph(opt.nice);
   SignalScope signals;
-  Transport t(opt.domain, "servoflow/monitor/record", true);
+  Transport t(opt.domain, "servoflow/monitor/record", true, monitor::observer_network(opt));
   std::vector<std::string> topics = opt.topics;
   if (opt.all) {
     std::this_thread::sleep_for(std::chrono::duration<double>(opt.discovery_s));

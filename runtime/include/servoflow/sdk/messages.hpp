@@ -7,7 +7,8 @@
 // SERVOFLOW_MESSAGE_TYPES is the one list of types: the runtime's per-type code (slots, copies,
 // finiteness checks, recording, observers, DDS writers and readers) is written once over it and
 // over each type's for_each_field. Adding a type: its struct here with for_each_field, one entry
-// in the list, its IDL, and its DDS conversion (to_wire/from_wire in runtime/src/transport.cpp).
+// in the list, its IDL, its DDS conversion (to_wire/from_wire in runtime/src/transport.cpp) and
+// its ROS 2 schema and CDR field order for recordings (runtime/src/ros2_cdr.cpp).
 
 #include <Eigen/Core>
 #include <cstdint>
