@@ -45,6 +45,23 @@ if(NOT SERVOFLOW_COMPONENTS_ONLY)
   add_subdirectory(runtime)
   add_subdirectory(plugins)
   add_subdirectory(tools)
+
+  # The package: lib/cmake/servoflow (targets, version, servoflow_add_plugin), a pkg-config file,
+  # and the graphs with their robot files in share/servoflow/graphs.
+  include(CMakePackageConfigHelpers)
+  set(SERVOFLOW_INSTALL_PLUGIN_DIR lib/servoflow/plugins)
+  set(SERVOFLOW_INSTALL_BIN_DIR bin)
+  install(EXPORT servoflowTargets NAMESPACE servoflow:: DESTINATION lib/cmake/servoflow)
+  configure_package_config_file(cmake/servoflowConfig.cmake.in ${CMAKE_BINARY_DIR}/servoflowConfig.cmake
+    INSTALL_DESTINATION lib/cmake/servoflow PATH_VARS SERVOFLOW_INSTALL_PLUGIN_DIR SERVOFLOW_INSTALL_BIN_DIR)
+  # 0.x: a minor version may change the plugin ABI, so only the same minor version is compatible.
+  write_basic_package_version_file(${CMAKE_BINARY_DIR}/servoflowConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_BINARY_DIR}/servoflowConfig.cmake ${CMAKE_BINARY_DIR}/servoflowConfigVersion.cmake
+                cmake/ServoflowPlugin.cmake
+          DESTINATION lib/cmake/servoflow)
+  configure_file(cmake/servoflow.pc.in ${CMAKE_BINARY_DIR}/servoflow.pc @ONLY)
+  install(FILES ${CMAKE_BINARY_DIR}/servoflow.pc DESTINATION lib/pkgconfig)
+  install(DIRECTORY graphs/ DESTINATION share/servoflow/graphs)
 endif()
 
 if(SERVOFLOW_BUILD_TESTS)

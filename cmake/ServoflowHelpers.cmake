@@ -15,20 +15,26 @@ endfunction()
 
 # servoflow_add_component(NAME [SOURCES ...] [DEPS ...])
 # A pure-maths library (Eigen + std only) at components/NAME, included as <NAME/file.hpp>.
-# Header-only when no SOURCES are given.
+# Header-only when no SOURCES are given. Installed and exported as servoflow::NAME (headers in
+# include/servoflow/components/NAME, found as <NAME/file.hpp> there too).
 function(servoflow_add_component name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   set(target servoflow_${name})
+  set(includes $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/components> $<INSTALL_INTERFACE:include/servoflow/components>)
   if(ARG_SOURCES)
     add_library(${target} STATIC ${ARG_SOURCES})
-    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/components)
+    target_include_directories(${target} PUBLIC ${includes})
     target_link_libraries(${target} PUBLIC Eigen3::Eigen ${ARG_DEPS})
   else()
     add_library(${target} INTERFACE)
-    target_include_directories(${target} INTERFACE ${PROJECT_SOURCE_DIR}/components)
+    target_include_directories(${target} INTERFACE ${includes})
     target_link_libraries(${target} INTERFACE Eigen3::Eigen ${ARG_DEPS})
   endif()
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
   add_library(servoflow::${name} ALIAS ${target})
+  install(TARGETS ${target} EXPORT servoflowTargets ARCHIVE DESTINATION lib/servoflow)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/components/${name}/ DESTINATION include/servoflow/components/${name}
+          FILES_MATCHING PATTERN "*.hpp")
 endfunction()
 
 # servoflow_add_unit_test(NAME SOURCES ... DEPS ...)
@@ -65,22 +71,7 @@ function(servoflow_family_tests)
   endif()
 endfunction()
 
-# servoflow_add_plugin(NAME SOURCES ... [DEPS ...])
-# A Boost.DLL-loadable MODULE libservoflow_NAME.so in <build>/plugins. Plugins see only the SDK
-# and components; --no-undefined catches a missing link at build time rather than at dlopen.
-function(servoflow_add_plugin name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  set(target servoflow_plugin_${name})
-  add_library(${target} MODULE ${ARG_SOURCES})
-  set_target_properties(${target} PROPERTIES
-    OUTPUT_NAME servoflow_${name}
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins
-    CXX_VISIBILITY_PRESET hidden
-    VISIBILITY_INLINES_HIDDEN ON)
-  target_link_libraries(${target} PRIVATE servoflow::sdk ${ARG_DEPS})
-  target_link_options(${target} PRIVATE -Wl,--no-undefined)
-  install(TARGETS ${target} LIBRARY DESTINATION lib/servoflow/plugins)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/ServoflowPlugin.cmake)  # servoflow_add_plugin(), also installed
 
 # servoflow_plugin_family([DEPS ...])
 # Called from plugins/<family>/CMakeLists.txt: every .cpp there goes into libservoflow_<family>.so,

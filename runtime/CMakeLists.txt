@@ -7,8 +7,12 @@ set(SERVOFLOW_GENERATED_INCLUDE_DIR ${CMAKE_BINARY_DIR}/include)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/include/servoflow/sdk/version.hpp.in
                ${SERVOFLOW_GENERATED_INCLUDE_DIR}/servoflow/sdk/version.hpp @ONLY)
 add_library(servoflow_sdk INTERFACE)
-target_include_directories(servoflow_sdk INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include ${SERVOFLOW_GENERATED_INCLUDE_DIR})
+target_include_directories(servoflow_sdk INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                   $<BUILD_INTERFACE:${SERVOFLOW_GENERATED_INCLUDE_DIR}>
+                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(servoflow_sdk INTERFACE Eigen3::Eigen)
+target_compile_features(servoflow_sdk INTERFACE cxx_std_17)
+set_target_properties(servoflow_sdk PROPERTIES EXPORT_NAME sdk)
 add_library(servoflow::sdk ALIAS servoflow_sdk)
 set(sdk_abi_args -DSDK_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include/servoflow/sdk
                  -DRECORD=${CMAKE_CURRENT_SOURCE_DIR}/include/servoflow/sdk/abi.txt -DCXX=${CMAKE_CXX_COMPILER})
@@ -49,18 +53,20 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp.in ${CMAKE_CURRENT
 file(GLOB runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(servoflow_runtime SHARED ${runtime_sources} ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 set_target_properties(servoflow_runtime PROPERTIES OUTPUT_NAME servoflow)
-target_include_directories(servoflow_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(servoflow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(servoflow_runtime
   PUBLIC servoflow_sdk
   PRIVATE servoflow_msgs yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads PkgConfig::HTTPLIB
           OpenSSL::Crypto PkgConfig::ZSTD ZLIB::ZLIB
           ${CMAKE_DL_LIBS})
+# Only the build tree's folders are compiled in; an installed library finds its files beside
+# itself (src/install_layout.cpp).
 target_compile_definitions(servoflow_runtime PRIVATE
+  SERVOFLOW_BUILD_RUNTIME_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   SERVOFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
-  SERVOFLOW_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/servoflow/plugins"
   SERVOFLOW_BUILD_VIEW_DIR="${SERVOFLOW_VIEW_BUILD_DIR}"
-  SERVOFLOW_INSTALL_VIEW_DIR="${CMAKE_INSTALL_PREFIX}/share/servoflow/view")
+  SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_library(servoflow::runtime ALIAS servoflow_runtime)
 
 # --- The block harness (servoflow/testing/block_harness.hpp): the runtime's loader and binder
@@ -68,5 +74,15 @@ add_library(servoflow::runtime ALIAS servoflow_runtime)
 # (it interposes malloc for every library of the process).
 add_library(servoflow_testing STATIC testing/block_harness.cpp testing/allocation_counter.cpp)
 target_include_directories(servoflow_testing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(servoflow_testing PUBLIC servoflow_runtime PRIVATE yaml-cpp)
+target_include_directories(servoflow_testing PRIVATE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(servoflow_testing PUBLIC servoflow_runtime)
+set_target_properties(servoflow_testing PROPERTIES EXPORT_NAME testing)
 add_library(servoflow::testing ALIAS servoflow_testing)
+
+# --- Install: the engine, the SDK and harness headers (version.hpp from the build), exported as
+# servoflow::sdk, servoflow::runtime, servoflow::testing (lib/cmake/servoflow, see the top level).
+set_target_properties(servoflow_runtime PROPERTIES EXPORT_NAME runtime)
+install(TARGETS servoflow_sdk servoflow_runtime servoflow_testing EXPORT servoflowTargets
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib/servoflow)
+install(DIRECTORY include/servoflow DESTINATION include PATTERN "*.in" EXCLUDE PATTERN "abi.txt" EXCLUDE)
+install(FILES ${SERVOFLOW_GENERATED_INCLUDE_DIR}/servoflow/sdk/version.hpp DESTINATION include/servoflow/sdk)

@@ -3,8 +3,9 @@ add_executable(servoflow ${servoflow_cli_sources})
 target_link_libraries(servoflow PRIVATE servoflow::runtime CLI11::CLI11 spdlog::spdlog
                       servoflow::board servoflow::motor servoflow::estimation servoflow::plants servoflow::pwm_map
                       servoflow::kinematics servoflow::dynamics servoflow::control yaml-cpp)
-target_compile_definitions(servoflow PRIVATE SERVOFLOW_DEFAULT_JOG_GRAPH="${PROJECT_SOURCE_DIR}/graphs/examples/jog.yaml")
 set_target_properties(servoflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Installed, the CLI finds libservoflow (and the board link) in PREFIX/lib.
+set_target_properties(servoflow PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 install(TARGETS servoflow RUNTIME DESTINATION bin)
 
 # servoflow view's page: tools/view/ plus uPlot, installed by npm into the build tree at build

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "diagnostics.hpp"
+#include "install_layout.hpp"
 
 namespace fs = std::filesystem;
 
@@ -26,8 +27,7 @@ std::vector<std::string> default_search_path() {
     while (std::getline(s, item, ':'))
       if (!item.empty()) path.push_back(item);
   }
-  path.push_back(SERVOFLOW_BUILD_PLUGIN_DIR);
-  path.push_back(SERVOFLOW_INSTALL_PLUGIN_DIR);
+  path.push_back(install_layout().plugin_dir);
   return path;
 }
 

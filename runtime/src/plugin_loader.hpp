@@ -46,7 +46,8 @@ struct BlockHandle {
 
 class PluginRegistry {
  public:
-  // SERVOFLOW_PLUGIN_PATH (colon-separated), then the build's and the install's plugin folders.
+  // SERVOFLOW_PLUGIN_PATH (colon-separated), then the plugin folder beside this library
+  // (PREFIX/lib/servoflow/plugins installed, <build>/plugins in the build tree).
   PluginRegistry();
   explicit PluginRegistry(std::vector<std::string> search_path);
 

@@ -6,11 +6,15 @@
 #include <map>
 
 #include "graph_builder.hpp"
+#include "install_layout.hpp"
 #include "node_logger.hpp"
 #include "param_binder.hpp"
 #include "servoflow/runner.hpp"
 
 namespace servoflow {
+
+extern const char* const kGitRevision;  // build_info.cpp, generated
+extern const char* const kVersion;
 
 GraphSpec load_for_run(const GraphOptions& opt) {
   LoadOptions lo;
@@ -136,6 +140,32 @@ int print_plugins(const std::string& name) {
     std::fprintf(stderr, "error: no plugin or block named '%s'; %s\n", name.c_str(), valid_list(name, all).c_str());
     return kExitError;
   }
+  return kExitOk;
+}
+
+RuntimeInfo runtime_info() {
+  const InstallLayout& l = install_layout();
+  RuntimeInfo i;
+  i.version = kVersion;
+  i.git_revision = kGitRevision;
+  i.sdk_version = kSdkVersion;
+  i.abi_version = kAbiVersion;
+  i.build_tree = l.build_tree;
+  i.library = l.library;
+  i.view_dir = l.view_dir;
+  i.data_dir = l.data_dir;
+  i.plugin_path = PluginRegistry().search_path();
+  return i;
+}
+
+int print_version() {
+  const RuntimeInfo i = runtime_info();
+  std::printf("servoflow %s (%s), plugin SDK %s, ABI %u\n", i.version.c_str(), i.git_revision.c_str(),
+              i.sdk_version.c_str(), i.abi_version);
+  std::printf("library:     %s%s\n", i.library.c_str(), i.build_tree ? " (build tree)" : "");
+  std::printf("plugin path: %s\n", join(i.plugin_path, ":").c_str());
+  std::printf("view page:   %s\n", i.view_dir.c_str());
+  std::printf("graphs:      %s/graphs\n", i.data_dir.c_str());
   return kExitOk;
 }
 

@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "diagnostics.hpp"
+#include "install_layout.hpp"
 #include "monitor_internal.hpp"
 #include "recorder.hpp"
 #include "servoflow/monitor.hpp"
@@ -260,8 +261,7 @@ std::string find_assets(const std::string& given, std::vector<std::string>& trie
     candidates.push_back(given);
   } else {
     if (const char* env = std::getenv("SERVOFLOW_VIEW_DIR")) candidates.push_back(env);
-    candidates.push_back(SERVOFLOW_BUILD_VIEW_DIR);
-    candidates.push_back(SERVOFLOW_INSTALL_VIEW_DIR);
+    candidates.push_back(install_layout().view_dir);
   }
   namespace fs = std::filesystem;
   for (const auto& c : candidates) {

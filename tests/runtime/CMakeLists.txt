@@ -2,8 +2,7 @@
 # Test plugins go to <build>/test_plugins so they never show up in a user's plugin listing.
 set(test_plugin_dir ${CMAKE_BINARY_DIR}/test_plugins)
 
-servoflow_add_plugin(test SOURCES plugins/test_blocks.cpp)
-set_target_properties(servoflow_plugin_test PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir})
+servoflow_add_plugin(test SOURCES plugins/test_blocks.cpp OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
 
 add_library(servoflow_plugin_nomanifest MODULE plugins/no_manifest.cpp)
 set_target_properties(servoflow_plugin_nomanifest PROPERTIES OUTPUT_NAME servoflow_nomanifest
@@ -18,8 +17,7 @@ add_library(servoflow_plugin_oldrecord MODULE plugins/old_record.cpp)
 set_target_properties(servoflow_plugin_oldrecord PROPERTIES OUTPUT_NAME servoflow_oldrecord
                       LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir})
 
-servoflow_add_plugin(stray SOURCES plugins/stray_family.cpp)
-set_target_properties(servoflow_plugin_stray PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir})
+servoflow_add_plugin(stray SOURCES plugins/stray_family.cpp OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
 
 file(GLOB runtime_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_runtime ${runtime_tests})

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 std::string default_graph() {
   const std::string local = "graphs/examples/jog.yaml";
   if (fs::exists(local)) return local;
-  return SERVOFLOW_DEFAULT_JOG_GRAPH;
+  return runtime_info().data_dir + "/" + local;  // the installed graphs, or the source tree's
 }
 
 // "2s", "2 s", "500ms", "1.5" (seconds) -> seconds; false on anything else.

@@ -92,6 +92,10 @@ int main(int argc, char** argv) {
   servoflow::GraphOptions dot;
   std::string dot_out;
   bool dot_flag = false;
+  auto* version_cmd = app.add_subcommand("version", "versions (runtime, plugin SDK, ABI) and where plugins, the view "
+                                                      "page and the graphs are found");
+  app.set_version_flag("--version", std::string("servoflow ") + servoflow::runtime_info().version);
+
   auto* graph_cmd = app.add_subcommand("graph", "print a graph's nodes and topics");
   add_graph_options(graph_cmd, dot);
   graph_cmd->add_flag("--dot", dot_flag, "Graphviz output (the default and only format)");
@@ -302,6 +306,7 @@ int main(int argc, char** argv) {
     return r.exit_code;
   }
   if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
+  if (*version_cmd) return servoflow::print_version();
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   if (*exp_cmd) return servoflow::run_experiment(exp);
   if (*tune_cmd) return servoflow::tune_loop(tune);

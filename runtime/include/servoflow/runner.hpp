@@ -96,6 +96,18 @@ struct GraphInfo {
 GraphInfo describe_graph(const GraphOptions& options);
 int check_graph(const GraphOptions& options);             // prints diagnostics; exit code
 int print_plugins(const std::string& name);               // "" = all
+
+// This runtime's versions and the files it uses: beside the installed library (PREFIX/lib,
+// PREFIX/share/servoflow) or, run from the build tree, the build's folders and the sources.
+struct RuntimeInfo {
+  std::string version, git_revision, sdk_version;
+  unsigned abi_version = 0;
+  bool build_tree = false;
+  std::string library, view_dir, data_dir;
+  std::vector<std::string> plugin_path;  // SERVOFLOW_PLUGIN_PATH's folders, then the runtime's own
+};
+RuntimeInfo runtime_info();
+int print_version();
 int print_graph_dot(const GraphOptions& options, const std::string& out_file);
 
 // Every node of a graph (after variants and --set) with its parameters as bound, defaults
