@@ -1,6 +1,7 @@
 // check, plugins and graph --dot: the read-only entry points of the CLI.
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -98,6 +99,22 @@ void print_param_text(const ParamRow& r) {
               r.description.c_str());
 }
 
+// Why the library of `name`'s family (the part before '.') was refused, when its file is on the
+// path but did not load (another ABI, not a plugin); "" when there is no such file.
+std::string refusal_of_family(PluginRegistry& registry, const std::string& name) {
+  const std::string family = name.substr(0, name.find('.'));
+  bool present = false;
+  for (const auto& dir : registry.search_path())
+    present = present || std::filesystem::exists(std::filesystem::path(dir) / ("libservoflow_" + family + ".so"));
+  if (!present) return "";
+  try {
+    registry.library_for(family + ".");
+  } catch (const PluginError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 int print_plugins(const std::string& name) {
@@ -137,6 +154,10 @@ int print_plugins(const std::string& name) {
     }
   }
   if (!shown) {
+    if (std::string refused = refusal_of_family(registry, name); !refused.empty()) {
+      std::fprintf(stderr, "error: %s\n", refused.c_str());
+      return kExitError;
+    }
     std::fprintf(stderr, "error: no plugin or block named '%s'; %s\n", name.c_str(), valid_list(name, all).c_str());
     return kExitError;
   }

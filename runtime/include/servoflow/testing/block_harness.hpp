@@ -56,7 +56,7 @@ class AllocationCounter {
 class BlockHarness {
  public:
   // Block `name` ("family.block") from libservoflow_family.so, found along `search_path`
-  // (empty: SERVOFLOW_PLUGIN_PATH, then the build's and the install's plugin folders).
+  // (empty: SERVOFLOW_PLUGIN_PATH, then the plugin folder beside libservoflow).
   static BlockHarness load(const std::string& name, const std::vector<std::string>& search_path = {});
   // A block compiled into the test; `name` is used in messages as the node and plugin name.
   template <class B> static BlockHarness of(const std::string& name = "block") {
