@@ -36,6 +36,7 @@ void BoardClient::open() {
   parser_.reset();
   tx_head_ = tx_tail_ = 0;
   stats_ = ClientStats{};
+  clock_.reset();
   io_error_[0] = '\0';
   state_ = State::closed;
 }
@@ -138,8 +139,9 @@ void BoardClient::configure(const ConfigMsg& config, double timeout_s) {
 void BoardClient::poll(std::int64_t now_ns) noexcept {
   if (!port_.is_open() || state_ == State::disconnected) return;
   if (tx_tail_ > tx_head_) flush();
-  // Bounded: at most 16 reads per poll, so a babbling line cannot hold a control step.
-  for (int i = 0; i < 16; ++i) {
+  // Bounded: at most 32 reads of 4 kB per poll (more than a pty or a UART driver buffers, a second
+  // of a 1 Mbaud line), so a backlog drains in one poll and a babbling line cannot hold a step.
+  for (int i = 0; i < 32; ++i) {
     IoResult r = port_.read(rx_.data(), rx_.size());
     if (!r.ok()) {
       io_failed(r, "read");
@@ -192,8 +194,11 @@ void BoardClient::handle(const FrameView& f, std::int64_t now_ns) noexcept {
           stats_.max_board_gap_us = m.time_us - feedback_.time_us;
         if (now_ns - feedback_ns_ > stats_.max_arrival_gap_ns) stats_.max_arrival_gap_ns = now_ns - feedback_ns_;
       }
+      if ((m.status & status::kWatchdogTripped) && !(stats_.feedback > 0 && (feedback_.status & status::kWatchdogTripped)))
+        ++stats_.watchdog_trips;
       feedback_ = m;
       feedback_ns_ = now_ns;
+      clock_.observe(m.time_us, now_ns);
       ++stats_.feedback;
       return;
     }
@@ -215,7 +220,17 @@ void BoardClient::handle(const FrameView& f, std::int64_t now_ns) noexcept {
       }
       error_ = e;
       ++stats_.board_errors;
-      if (state_ == State::configuring && e.about_type == static_cast<std::uint8_t>(MsgType::config)) state_ = State::refused;
+      if (state_ != State::configuring || e.about_type != static_cast<std::uint8_t>(MsgType::config)) return;
+      if (e.code == static_cast<std::uint8_t>(ErrorCode::bad_version) && e.detail != config_.version) return;  // an earlier CONFIG's
+      if (e.code == static_cast<std::uint8_t>(ErrorCode::bad_version) && config_.version > kMinProtocolVersion) {
+        // An older board: ask again in its version (it cannot report its encoder resolution).
+        ConfigMsg older = config_;
+        older.version = static_cast<std::uint8_t>(config_.version - 1);
+        ++stats_.version_fallbacks;
+        begin_configure(older, now_ns);
+        return;
+      }
+      state_ = State::refused;
       return;
     }
     default:

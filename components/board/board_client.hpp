@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "board/board_clock.hpp"
 #include "board/frame_parser.hpp"
 #include "board/protocol.hpp"
 #include "board/serial_port.hpp"
@@ -25,13 +26,17 @@ struct ClientStats {
   std::uint64_t ignored = 0;          // frames of unknown type, or stale (before our CONFIG_ACK)
   std::uint64_t max_board_gap_us = 0; // longest board-clock interval between consecutive FEEDBACKs
   std::int64_t max_arrival_gap_ns = 0;  // longest host-clock interval between FEEDBACK arrivals
+  std::uint64_t watchdog_trips = 0;   // FEEDBACKs that newly showed WATCHDOG_TRIPPED
+  std::uint64_t version_fallbacks = 0;  // CONFIGs resent as protocol 1 after a bad_version
 };
 
 // The host's end of one board connection: a SerialPort, a FrameParser, the configuration
 // handshake, COMMAND sending with sequence numbers, and the latest FEEDBACK and HEARTBEAT.
 //
-// poll(now_ns) reads everything the line has (never blocking), handles the frames and pushes out
-// whatever the output buffer still holds; call it every control step. Times are the caller's
+// poll(now_ns) reads everything the line has (never blocking; at most 128 kB, more than a pty or
+// a UART driver buffers, so a backlog is drained in one call), handles the frames and pushes out
+// whatever the output buffer still holds; call it every control step. FEEDBACK ages are judged
+// on the board's clock (BoardClock), so frames drained from a backlog look as old as they are. Times are the caller's
 // monotonic clock in ns (monotonic_ns() in production; any clock in tests). configure() is the
 // one blocking call, for activation: it sends CONFIG (again every 100 ms until answered) and
 // waits for the matching CONFIG_ACK and the first FEEDBACK (not in reply mode, rate 0), or throws std::runtime_error saying
@@ -64,6 +69,11 @@ class BoardClient {
   bool has_feedback() const noexcept { return stats_.feedback > 0; }
   const FeedbackMsg& feedback() const noexcept { return feedback_; }
   std::int64_t feedback_ns() const noexcept { return feedback_ns_; }  // when the latest arrived
+  // How long ago (at now_ns) the board sampled a FEEDBACK stamped board_us, by the board's clock
+  // mapped to ours; of the latest FEEDBACK when board_us is omitted. Meaningful once has_feedback().
+  std::int64_t feedback_age_ns(std::int64_t now_ns) const noexcept { return clock_.age_ns(feedback_.time_us, now_ns); }
+  std::int64_t age_ns(std::uint64_t board_us, std::int64_t now_ns) const noexcept { return clock_.age_ns(board_us, now_ns); }
+  const BoardClock& clock() const noexcept { return clock_; }
   bool has_heartbeat() const noexcept { return stats_.heartbeats > 0; }
   const HeartbeatMsg& heartbeat() const noexcept { return heartbeat_; }
   const ConfigAckMsg& ack() const noexcept { return ack_; }
@@ -105,7 +115,8 @@ class BoardClient {
   std::array<char, 160> io_error_{};
   std::array<std::uint8_t, 4096> tx_{};
   std::size_t tx_head_ = 0, tx_tail_ = 0;
-  std::array<std::uint8_t, 1024> rx_{};
+  std::array<std::uint8_t, 4096> rx_{};
+  BoardClock clock_;
 };
 
 const char* state_name(BoardClient::State s) noexcept;

@@ -127,7 +127,7 @@ void BoardFirmware::on_config(const FrameView& f, std::uint64_t now_us) noexcept
   const DecodeStatus ds = decode(f, c);
   ErrorMsg err;
   bool bad = true;
-  char text[128];
+  char text[256];
   if (ds == DecodeStatus::ok) {  // the board's own limits win (the ACK reports what was applied)
     if (c.watchdog_ms > caps_.max_watchdog_ms) c.watchdog_ms = static_cast<std::uint16_t>(caps_.max_watchdog_ms);
     if (c.feedback_hz > caps_.max_feedback_hz) c.feedback_hz = static_cast<std::uint16_t>(caps_.max_feedback_hz);
@@ -135,9 +135,9 @@ void BoardFirmware::on_config(const FrameView& f, std::uint64_t now_us) noexcept
   if (ds != DecodeStatus::ok) {
     err = make_error(ErrorCode::bad_length, f.type, static_cast<std::uint32_t>(f.size), "CONFIG: %s (%zu bytes)",
                      decode_status_name(ds), f.size);
-  } else if (c.version != kProtocolVersion) {
-    err = make_error(ErrorCode::bad_version, f.type, c.version, "protocol version %u, board speaks %u", c.version,
-                     kProtocolVersion);
+  } else if (c.version < kMinProtocolVersion || c.version > kProtocolVersion) {
+    err = make_error(ErrorCode::bad_version, f.type, c.version, "protocol version %u, board speaks %u..%u", c.version,
+                     kMinProtocolVersion, kProtocolVersion);
   } else if (c.channels < 1 || c.channels > caps_.channels) {
     err = make_error(ErrorCode::bad_config, f.type, c.channels, "channels %u: board has 1..%d", c.channels, caps_.channels);
   } else if (c.load_cells > caps_.load_cells) {
@@ -182,6 +182,8 @@ void BoardFirmware::on_config(const FrameView& f, std::uint64_t now_us) noexcept
   rx_at_last_feedback_ = parser_.stats();
   next_feedback_us_ = c.feedback_hz > 0 ? now_us + 1000000u / c.feedback_hz : 0;
   ConfigAckMsg a;
+  a.version = c.version;  // answered in the host's layout
+  a.counts_per_rev = caps_.counts_per_rev;
   a.board_channels = static_cast<std::uint8_t>(caps_.channels);
   a.board_load_cells = static_cast<std::uint8_t>(caps_.load_cells);
   a.config_id = c.config_id;
@@ -249,9 +251,19 @@ void BoardFirmware::update(std::uint64_t now_us) noexcept {
   if (configured_ && !tripped_ && now_us - last_command_us_ >= 1000u * config_.watchdog_ms) {
     tripped_ = true;
     ++watchdog_trips_;
-    char text[128];
-    std::snprintf(text, sizeof text, "no valid COMMAND for %.1f ms (timeout %u ms, last seq %u); outputs zero (ch0 was %d)",
-                  (now_us - last_command_us_) * 1e-3, config_.watchdog_ms, last_seq_, outputs_[0]);
+    char text[256];
+    int n = std::snprintf(text, sizeof text, "no valid COMMAND for %.1f ms (timeout %u ms, last seq %u); outputs zero (",
+                          (now_us - last_command_us_) * 1e-3, config_.watchdog_ms, last_seq_);
+    // Every channel that was driven, so an operator sees what stopped.
+    bool any = false;
+    for (int i = 0; i < config_.channels && n > 0 && n < static_cast<int>(sizeof text) - 24; ++i) {
+      const int d = outputs_[static_cast<std::size_t>(i)];
+      if (d == 0) continue;
+      n += std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), "%sch%d was %d", any ? ", " : "", i, d);
+      any = true;
+    }
+    if (n > 0 && n < static_cast<int>(sizeof text) - 24)
+      std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), "%s)", any ? "" : "no channel was driven");
     zero_outputs();
     event(FirmwareEvent::Kind::watchdog_tripped, now_us, last_seq_, text);
   }
@@ -276,7 +288,7 @@ void BoardFirmware::send_feedback(const SensorSample& s, std::uint64_t now_us) n
       if (std::abs(v) > config_.overload) {
         overload_ = true;
         zero_outputs();
-        char text[128];
+        char text[256];
         std::snprintf(text, sizeof text, "load cell %d reads %.3f, limit %.3f: outputs zero until the next CONFIG", i, v,
                       config_.overload);
         event(FirmwareEvent::Kind::overload, now_us, last_seq_, text);

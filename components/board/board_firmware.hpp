@@ -19,6 +19,7 @@ struct BoardCapabilities {
   std::uint64_t heartbeat_period_us = 1000000;  // unsolicited HEARTBEAT, configured or not
   int max_watchdog_ms = 10000;      // a longer CONFIG watchdog is clamped to this (ACK says so)
   int max_feedback_hz = 10000;      // a faster CONFIG rate is clamped to this (ACK says so)
+  std::array<std::uint32_t, kMaxBoardChannels> counts_per_rev{};  // per channel, in the ACK (0 = unknown)
 };
 
 // Sensor values at one instant, as the board's counters and ADCs show them.
@@ -35,7 +36,7 @@ struct FirmwareEvent {
   std::uint64_t time_us = 0;
   std::uint32_t seq = 0;              // last valid COMMAND seq (watchdog) or the offending one
   std::uint64_t last_command_us = 0;  // watchdog: board time of the last valid COMMAND
-  std::array<char, 128> text{};
+  std::array<char, 256> text{};
 };
 const char* event_kind_name(FirmwareEvent::Kind k) noexcept;
 

@@ -191,7 +191,8 @@ DecodeStatus decode(const FrameView& f, ConfigMsg& m) noexcept {
 // --- CONFIG_ACK -------------------------------------------------------------------------------
 
 std::size_t encode(const ConfigAckMsg& m, std::uint8_t* out, std::size_t capacity) noexcept {
-  const std::size_t n = config_ack_payload_size();
+  if (m.board_channels > kMaxBoardChannels || m.version < kMinProtocolVersion) return 0;
+  const std::size_t n = config_ack_payload_size(m.version, m.board_channels);
   if (!fits(n, capacity)) return 0;
   Writer w(out + kHeaderSize);
   w.u8(m.version);
@@ -202,12 +203,18 @@ std::size_t encode(const ConfigAckMsg& m, std::uint8_t* out, std::size_t capacit
   w.u16(m.feedback_hz);
   w.u16(m.watchdog_ms);
   w.u32(m.firmware_id);
+  if (m.version >= 2)
+    for (int i = 0; i < m.board_channels; ++i) w.u32(m.counts_per_rev[static_cast<std::size_t>(i)]);
   return finish_frame(out, MsgType::config_ack, n);
 }
 
 DecodeStatus decode(const FrameView& f, ConfigAckMsg& m) noexcept {
   if (DecodeStatus s = check(f, MsgType::config_ack, config_ack_payload_size()); s != DecodeStatus::ok) return s;
-  if (f.size != config_ack_payload_size()) return DecodeStatus::bad_length;
+  const std::uint8_t version = f.payload[0], channels = f.payload[1];
+  // A board answers in the layout of the CONFIG's version, so never above the host's own.
+  if (version < kMinProtocolVersion || version > kProtocolVersion || channels > kMaxBoardChannels)
+    return DecodeStatus::bad_field;
+  if (f.size != config_ack_payload_size(version, channels)) return DecodeStatus::bad_length;
   Reader r(f.payload);
   ConfigAckMsg a;
   a.version = r.u8();
@@ -218,6 +225,8 @@ DecodeStatus decode(const FrameView& f, ConfigAckMsg& m) noexcept {
   a.feedback_hz = r.u16();
   a.watchdog_ms = r.u16();
   a.firmware_id = r.u32();
+  if (a.version >= 2)
+    for (int i = 0; i < a.board_channels; ++i) a.counts_per_rev[static_cast<std::size_t>(i)] = r.u32();
   m = a;
   return DecodeStatus::ok;
 }

@@ -23,7 +23,11 @@ constexpr std::size_t kCrcSize = 2;
 constexpr std::size_t kFrameOverhead = kHeaderSize + kCrcSize;
 constexpr std::size_t kMaxPayload = 240;  // a larger LEN is rejected before any payload is read
 constexpr std::size_t kMaxFrameSize = kMaxPayload + kFrameOverhead;
-constexpr std::uint8_t kProtocolVersion = 1;
+// Version 2 adds the encoder resolution of every channel to CONFIG_ACK. A version-2 board accepts
+// version-1 CONFIGs and answers them in the version-1 layout; a host falls back to version 1 when
+// a board refuses version 2 (bad_version).
+constexpr std::uint8_t kProtocolVersion = 2;
+constexpr std::uint8_t kMinProtocolVersion = 1;
 constexpr int kMaxBoardChannels = 16;
 constexpr int kMaxLoadCells = 16;
 constexpr int kDutyFullScale = 10000;     // duty unit: 1/10000 of full PWM (0.01 %)
@@ -83,13 +87,15 @@ struct ConfigMsg {
 };
 
 struct ConfigAckMsg {
-  std::uint8_t version = kProtocolVersion;
+  std::uint8_t version = kProtocolVersion;  // the layout: 1 = no resolutions, 2 = with them
   std::uint8_t board_channels = 0;    // what the board has
   std::uint8_t board_load_cells = 0;
   std::uint32_t config_id = 0;
   std::uint16_t feedback_hz = 0;      // as applied
   std::uint16_t watchdog_ms = 0;
   std::uint32_t firmware_id = 0;
+  // Version 2: quadrature counts per revolution of each of the board's channels (0 = unknown).
+  std::array<std::uint32_t, kMaxBoardChannels> counts_per_rev{};
 };
 
 struct CommandMsg {
@@ -136,7 +142,9 @@ struct ErrorMsg {
 
 // Payload sizes (the frame adds kFrameOverhead).
 constexpr std::size_t config_payload_size(int load_cells) { return 16 + 8 * static_cast<std::size_t>(load_cells); }
-constexpr std::size_t config_ack_payload_size() { return 16; }
+constexpr std::size_t config_ack_payload_size(int version = 1, int board_channels = 0) {
+  return version >= 2 ? 16 + 4 * static_cast<std::size_t>(board_channels) : 16;
+}
 constexpr std::size_t command_payload_size(int channels) { return 5 + 2 * static_cast<std::size_t>(channels); }
 constexpr std::size_t feedback_payload_size(int channels, int load_cells) {
   return 18 + 6 * static_cast<std::size_t>(channels) + 4 * static_cast<std::size_t>(load_cells);

@@ -93,6 +93,47 @@ TEST(BoardClient, ResendsConfigUntilAnswered) {
   ASSERT_TRUE(poll_until(client, 100'000'000, [&] { return client.state() == BoardClient::State::running; }));
 }
 
+// A version-1 board (simulated by hand on the pty) refuses the version-2 CONFIG: the client asks
+// again in version 1 and runs with a version-1 ACK (no encoder resolutions).
+TEST(BoardClient, FallsBackToProtocol1ForAnOlderBoard) {
+  Pty pty;
+  BoardClient client(pty.path(), 1000000);
+  client.open();
+  client.begin_configure(two_channels(), 0);
+  auto read_config = [&](ConfigMsg& c) {
+    pollfd p{pty.fd(), POLLIN, 0};
+    ::poll(&p, 1, 1000);
+    std::uint8_t buf[256];
+    const ssize_t n = ::read(pty.fd(), buf, sizeof buf);
+    FrameParser parser;
+    bool got = false;
+    parser.feed(buf, n > 0 ? static_cast<std::size_t>(n) : 0, [&](const FrameView& f) { got = decode(f, c) == DecodeStatus::ok; });
+    return got;
+  };
+  auto answer = [&](const auto& msg) {
+    std::uint8_t frame[kMaxFrameSize];
+    const std::size_t n = encode(msg, frame, sizeof frame);
+    ASSERT_EQ(::write(pty.fd(), frame, n), static_cast<ssize_t>(n));
+  };
+  ConfigMsg c;
+  ASSERT_TRUE(read_config(c));
+  EXPECT_EQ(c.version, 2);
+  answer(make_error(ErrorCode::bad_version, static_cast<std::uint8_t>(MsgType::config), 2, "protocol version 2, board speaks 1"));
+  ASSERT_TRUE(poll_until(client, 0, [&] { return client.stats().version_fallbacks == 1; }));
+  EXPECT_EQ(client.state(), BoardClient::State::configuring);
+  ASSERT_TRUE(read_config(c));
+  EXPECT_EQ(c.version, 1);
+  ConfigAckMsg ack;
+  ack.version = 1;
+  ack.board_channels = 2;
+  ack.config_id = c.config_id;
+  ack.feedback_hz = 1000;
+  ack.watchdog_ms = 50;
+  answer(ack);
+  ASSERT_TRUE(poll_until(client, 0, [&] { return client.state() == BoardClient::State::running; }));
+  EXPECT_EQ(client.ack().version, 1);
+}
+
 TEST(BoardClient, HangupIsReportedAsDisconnected) {
   Pty pty;
   Board board(pty, {2, 0, 1000000});

@@ -6,6 +6,7 @@
 #include <board/frame_parser.hpp>
 #include <board/protocol.hpp>
 
+#include <string>
 #include <vector>
 
 namespace {
@@ -111,9 +112,10 @@ TEST(BoardFirmware, RefusesConfigsItCannotHonour) {
   EXPECT_EQ(slow.acks.size(), 1u);
 
   ConfigMsg v = b.config();
-  v.version = 2;
+  v.version = 3;
   b.send(v, 0);
   EXPECT_EQ(b.errors.back().code, static_cast<std::uint8_t>(ErrorCode::bad_version));
+  EXPECT_EQ(b.errors.back().detail, 3u);  // the host falls back when detail is what it asked
   b.send(b.config(2, 1000, 0), 0);
   EXPECT_EQ(b.errors.back().code, static_cast<std::uint8_t>(ErrorCode::bad_config));
 }
@@ -158,6 +160,9 @@ TEST(BoardFirmware, WatchdogZeroesOutputsAtTheTimeoutAndClearsOnTheNextCommand) 
       tripped = true;
       EXPECT_EQ(e.time_us - e.last_command_us, 50000u);
       EXPECT_EQ(e.seq, 1u);
+      // Every channel that was driven, with its duty.
+      EXPECT_STREQ(e.text.data(),
+                   "no valid COMMAND for 50.0 ms (timeout 50 ms, last seq 1); outputs zero (ch0 was 3000, ch1 was -3000)");
     }
   EXPECT_TRUE(tripped);
   b.at(52000);
@@ -178,6 +183,39 @@ TEST(BoardFirmware, WatchdogZeroesOutputsAtTheTimeoutAndClearsOnTheNextCommand) 
   b.at(104000);
   EXPECT_EQ(b.fw.outputs()[1], 0);
   EXPECT_EQ(b.fw.counters(0).watchdog_trips, 2u);
+}
+
+TEST(BoardFirmware, AcksInTheConfigsVersionWithTheEncoderResolutions) {
+  BoardCapabilities caps{3, 0, 1000000};
+  caps.counts_per_rev = {2400, 4096, 0};
+  Bench b(caps);
+  b.send(b.config(2), 0);  // version 2 (the default)
+  ASSERT_EQ(b.acks.size(), 1u);
+  EXPECT_EQ(b.acks[0].version, 2);
+  EXPECT_EQ(b.acks[0].board_channels, 3);
+  EXPECT_EQ(b.acks[0].counts_per_rev[0], 2400u);
+  EXPECT_EQ(b.acks[0].counts_per_rev[1], 4096u);
+  EXPECT_EQ(b.acks[0].counts_per_rev[2], 0u);
+  ConfigMsg v1 = b.config(2);
+  v1.version = 1;  // an older host: answered in its layout, without resolutions
+  b.send(v1, 1000);
+  ASSERT_EQ(b.acks.size(), 2u);
+  EXPECT_EQ(b.acks[1].version, 1);
+  EXPECT_EQ(b.acks[1].counts_per_rev[0], 0u);
+}
+
+TEST(BoardFirmware, AWatchdogTripWithNothingDrivenSaysSo) {
+  Bench b;
+  b.send(b.config(2, 1000, 20), 0);
+  b.at(20000);
+  FirmwareEvent e;
+  bool tripped = false;
+  while (b.fw.pop_event(e))
+    if (e.kind == FirmwareEvent::Kind::watchdog_tripped) {
+      tripped = true;
+      EXPECT_NE(std::string(e.text.data()).find("outputs zero (no channel was driven)"), std::string::npos) << e.text.data();
+    }
+  EXPECT_TRUE(tripped);
 }
 
 TEST(BoardFirmware, SyncModeAnswersEachCommandWithFeedback) {

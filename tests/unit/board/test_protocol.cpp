@@ -133,12 +133,28 @@ TEST(Protocol, RoundTripOfEveryMessageType) {
   EXPECT_EQ(c2.load_cell_scale[1], 0.002f);
   EXPECT_EQ(c2.load_cell_scale[3], 0.0f);  // only the declared cells travel
 
-  ConfigAckMsg ack{1, 16, 4, 42, 1000, 50, 0x00010203};
+  ConfigAckMsg ack{1, 16, 4, 42, 1000, 50, 0x00010203, {}};
+  ack.counts_per_rev[0] = 2400;  // not in a version-1 ACK
   ConfigAckMsg a2 = round_trip(ack);
   EXPECT_EQ(a2.board_channels, 16);
   EXPECT_EQ(a2.board_load_cells, 4);
   EXPECT_EQ(a2.config_id, 42u);
   EXPECT_EQ(a2.firmware_id, 0x00010203u);
+  EXPECT_EQ(a2.counts_per_rev[0], 0u);
+  std::uint8_t frame[kMaxFrameSize];
+  EXPECT_EQ(encode(ack, frame, sizeof frame), 16u + kFrameOverhead);
+  ack.version = 2;  // version 2: 4 bytes of counts per revolution per board channel
+  ack.counts_per_rev[15] = 4096;
+  EXPECT_EQ(encode(ack, frame, sizeof frame), 16u + 64u + kFrameOverhead);
+  a2 = round_trip(ack);
+  EXPECT_EQ(a2.version, 2);
+  EXPECT_EQ(a2.counts_per_rev[0], 2400u);
+  EXPECT_EQ(a2.counts_per_rev[15], 4096u);
+  ack.version = 3;  // newer than this host: a board never answers so
+  const std::size_t n3 = encode(ack, frame, sizeof frame);
+  ASSERT_GT(n3, 0u);
+  ConfigAckMsg a3;
+  EXPECT_EQ(decode(FrameView{frame[4], frame + kHeaderSize, n3 - kFrameOverhead}, a3), DecodeStatus::bad_field);
 
   CommandMsg cmd;
   cmd.seq = 0xFFFFFFFE;
