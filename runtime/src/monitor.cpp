@@ -373,9 +373,11 @@ int record_topics(const RecordOptions& opt) {
         recorder.append(s.recorder_stream, *s.slot);
       }
     }
+    recorder.service();
     if (!any) streams.front().reader->wait(std::chrono::milliseconds(5));
   }
   recorder.close();
+  if (!recorder.error().empty()) std::fprintf(stderr, "error: recording: %s\n", recorder.error().c_str());
   int rc = kExitOk;
   for (const auto& s : streams) {
     std::fprintf(stderr, "  %-32s %8llu samples%s\n", s.topic.c_str(), static_cast<unsigned long long>(s.samples),

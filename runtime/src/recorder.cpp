@@ -1,14 +1,17 @@
 #include "recorder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 namespace servoflow {
 
 namespace {
-
-constexpr std::size_t kFlushBytes = 1 << 16;
 
 template <class V> void push_all(std::vector<double>& out, const V& v) {
   for (int i = 0; i < v.size(); ++i) out.push_back(static_cast<double>(v[i]));
@@ -63,7 +66,10 @@ void field_values(MessageType type, const SlotBase& slot, std::vector<double>& o
   }
 }
 
-Recorder::Recorder(std::string dir) : dir_(std::move(dir)) { std::filesystem::create_directories(dir_); }
+Recorder::Recorder(std::string dir, FlushPolicy policy) : dir_(std::move(dir)), flusher_(*this, policy) {
+  std::filesystem::create_directories(dir_);
+  flusher_.start();
+}
 
 Recorder::~Recorder() { close(); }
 
@@ -74,23 +80,24 @@ std::string Recorder::file_name(const std::string& topic) {
 }
 
 int Recorder::add_topic(const std::string& topic, MessageType type, int size, int aux) {
-  Stream s;
-  s.type = type;
-  std::string path = (std::filesystem::path(dir_) / file_name(topic)).string();
-  s.file = std::fopen(path.c_str(), "w");
-  if (!s.file) throw std::runtime_error("cannot write " + path);
+  auto s = std::make_unique<Stream>();
+  s->type = type;
+  s->path = (std::filesystem::path(dir_) / file_name(topic)).string();
+  s->fd = ::open(s->path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (s->fd < 0) throw std::runtime_error("cannot write " + s->path + ": " + std::strerror(errno));
   std::string h = "t,seq";
   std::vector<std::string> fields;
   field_names(type, size, aux, fields);
   for (const auto& f : fields) h += "," + f;
-  s.buffer = h + "\n";
+  std::lock_guard<std::mutex> lock(streams_mutex_);
+  write_all(*s, h + "\n");  // before any row: a file killed early still says what it holds
   streams_.push_back(std::move(s));
   return static_cast<int>(streams_.size() - 1);
 }
 
 void Recorder::append(int stream, const SlotBase& slot) {
-  Stream& s = streams_[static_cast<std::size_t>(stream)];
-  std::string& out = s.buffer;
+  Stream& s = *streams_[static_cast<std::size_t>(stream)];
+  std::string& out = s.active;
   char buf[40];
   // t in seconds from integer ns: exact decimal, no rounding differences between runs.
   std::int64_t ns = slot.stamp_ns;
@@ -106,27 +113,66 @@ void Recorder::append(int stream, const SlotBase& slot) {
     append_number(out, v);
   }
   out += '\n';
-  if (out.size() > kFlushBytes) {
-    std::fwrite(out.data(), 1, out.size(), s.file);
-    out.clear();
+}
+
+void Recorder::hand_over() {
+  for (auto& s : streams_) {
+    if (s->active.empty()) continue;
+    if (s->spare.empty()) {
+      s->spare.swap(s->active);  // keeps both capacities: no allocation once warmed up
+    } else {
+      s->spare += s->active;
+      s->active.clear();
+    }
   }
 }
 
-void Recorder::flush() {
+void Recorder::write_spares() {
+  std::lock_guard<std::mutex> lock(streams_mutex_);
   for (auto& s : streams_) {
-    if (!s.file) continue;
-    std::fwrite(s.buffer.data(), 1, s.buffer.size(), s.file);
-    s.buffer.clear();
-    std::fflush(s.file);
+    if (s->spare.empty()) continue;
+    write_all(*s, s->spare);
+    s->spare.clear();
   }
+}
+
+std::size_t Recorder::largest_buffer() const {
+  std::size_t m = 0;
+  for (const auto& s : streams_) m = std::max(m, s->active.size());
+  return m;
+}
+
+// Whole buffers of whole lines, retried on short writes, so a file never ends inside a row
+// unless the kernel itself cuts a multi-page write (a SIGKILL landing inside this call).
+void Recorder::write_all(Stream& s, const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size() && s.fd >= 0) {
+    const ssize_t n = ::write(s.fd, bytes.data() + done, bytes.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      if (error_.empty()) error_ = s.path + ": " + (n < 0 ? std::strerror(errno) : "short write");
+      return;
+    }
+  }
+}
+
+std::string Recorder::error() const {
+  std::lock_guard<std::mutex> lock(streams_mutex_);
+  return error_;
 }
 
 void Recorder::close() {
-  flush();
+  if (closed_) return;
+  closed_ = true;
+  flusher_.finish();
+  std::lock_guard<std::mutex> lock(streams_mutex_);
   for (auto& s : streams_)
-    if (s.file) {
-      std::fclose(s.file);
-      s.file = nullptr;
+    if (s->fd >= 0) {
+      ::close(s->fd);
+      s->fd = -1;
     }
 }
 

@@ -1,15 +1,17 @@
 #pragma once
 // CSV recording of topics: one file per topic, a header row, first column t in seconds, then seq,
-// then every field flattened (position.0, position.1, ...). Rows are buffered in memory and
-// written in large chunks; close() (also on SIGINT/SIGTERM) writes everything that was recorded.
-// Numbers are printed in the shortest form that reads back exactly, so equal runs give
-// byte-identical files.
+// then every field flattened (position.0, position.1, ...). Rows are formatted on the owner's
+// thread into a buffer and written by a background thread at least every 50 ms
+// (record_flusher.hpp: whole lines only, so a SIGKILL leaves every file complete up to its last
+// hand-over); close() (also on SIGINT/SIGTERM) writes everything that was recorded. Numbers are
+// printed in the shortest form that reads back exactly, so equal runs give byte-identical files.
 
-#include <cstdio>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#include "record_flusher.hpp"
 #include "servoflow/messages.hpp"
 #include "servoflow/ports.hpp"
 
@@ -22,31 +24,46 @@ void field_values(MessageType type, const SlotBase& slot, std::vector<double>& o
 // Shortest text that reads back as exactly the same double.
 void append_number(std::string& out, double v);
 
-class Recorder {
+class Recorder : private FlushedSink {
  public:
-  explicit Recorder(std::string dir);
-  ~Recorder();
+  explicit Recorder(std::string dir, FlushPolicy policy = {});
+  ~Recorder() override;
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  // Returns the stream index used by append(). Throws std::runtime_error if the file cannot be made.
+  // Owner thread. Returns the stream index used by append(); the header row is on disk when it
+  // returns. Throws std::runtime_error if the file cannot be made.
   int add_topic(const std::string& topic, MessageType type, int size, int aux_size);
   void append(int stream, const SlotBase& slot);
-  void flush();
+  // Owner thread, once per tick (or per batch of appends): hands rows to the writer when it asks.
+  void service() { flusher_.service(); }
   void close();
+  // Why a write failed (disk full, ...), "" if none; the first error only.
+  std::string error() const;
 
   const std::string& dir() const { return dir_; }
   static std::string file_name(const std::string& topic);  // "/motor/voltage" -> "motor.voltage.csv"
 
  private:
   struct Stream {
-    std::FILE* file = nullptr;
+    int fd = -1;
+    std::string path;
     MessageType type;
-    std::string buffer;
+    std::string active;          // owner appends here
+    std::string spare;           // handed over, written by the flusher
     std::vector<double> values;  // reused row buffer
   };
+  void hand_over() override;
+  void write_spares() override;
+  std::size_t largest_buffer() const override;
+  void write_all(Stream& s, const std::string& bytes);
+
   std::string dir_;
-  std::vector<Stream> streams_;
+  mutable std::mutex streams_mutex_;  // the list (add_topic vs the flusher), not the buffers
+  std::vector<std::unique_ptr<Stream>> streams_;
+  std::string error_;
+  RecordFlusher flusher_;
+  bool closed_ = false;
 };
 
 }  // namespace servoflow
