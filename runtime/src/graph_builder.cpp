@@ -1,6 +1,8 @@
 #include "graph_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <numeric>
@@ -42,12 +44,13 @@ namespace {
 // Collects ports during configure().
 class CollectingContext : public ConfigureContext {
  public:
-  CollectingContext(const std::string& node, Logger& log, double period,
+  CollectingContext(const std::string& node, Logger& log, double period, bool realtime,
                     std::vector<DeclaredPort>& in, std::vector<DeclaredPort>& out)
-      : node_(node), log_(log), period_(period), in_(in), out_(out) {}
+      : node_(node), log_(log), period_(period), realtime_(realtime), in_(in), out_(out) {}
   const std::string& node_name() const override { return node_; }
   Logger& log() override { return log_; }
   double period() const override { return period_; }
+  bool realtime() const override { return realtime_; }
 
  protected:
   void declare_input(const PortSpec& spec, InputBase& port) override {
@@ -70,6 +73,7 @@ class CollectingContext : public ConfigureContext {
   std::string node_;
   Logger& log_;
   double period_;
+  bool realtime_;
   std::vector<DeclaredPort>& in_;
   std::vector<DeclaredPort>& out_;
 };
@@ -84,6 +88,77 @@ std::string describe_port(const PortSpec& s) {
   std::string text = std::string(message_type_name(s.type)) + "[" + std::to_string(s.size) + "]";
   if (s.type == MessageType::sensor_frame) text += "+" + std::to_string(s.aux_size) + " load cells";
   return text + " in " + canonical_unit(s.unit);
+}
+
+std::string ms_text(std::int64_t ns) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g ms", static_cast<double>(ns) * 1e-6);
+  return b;
+}
+
+// Freshness bounds of every input (explicit, node-level or the drivers' default), on_stale and
+// guards: only drivers have a safe state; a bound must leave its writer room for one late tick;
+// a guard's topics must be JointStates of the driver's size.
+void resolve_safety(BuiltGraph& g, Diagnostics& diag) {
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+    BuiltNode& bn = g.nodes[i];
+    const NodeSpec& ns = *bn.spec;
+    const bool driver = bn.role == Role::driver;
+    if (!driver && ns.on_stale == OnStale::hold_safe)
+      diag.error(ns.on_stale_where, ns.name, "on_stale",
+                 "on_stale: hold_safe needs a safe state, and only drivers have one (this is a " +
+                     std::string(role_name(bn.role)) + ")");
+    if (!driver && ns.guards.any())
+      diag.error(ns.guards.where, ns.name, "guards", "guards watch a driver's output; this node is a " +
+                                                         std::string(role_name(bn.role)));
+    for (auto& in : bn.inputs) {
+      if (in.topic.empty()) continue;
+      const TopicInfo* t = g.topic(in.topic);
+      if (!t || t->writer < 0) continue;
+      const std::int64_t wp = g.nodes[static_cast<std::size_t>(t->writer)].spec->period_ns;
+      const PortMapping* m = nullptr;
+      for (const auto& pm : ns.inputs)
+        if (pm.port == in.spec.name) m = &pm;
+      const FreshnessSpec& f = m && m->freshness.set() ? m->freshness : ns.freshness;
+      if (f.set()) {
+        in.max_age_ns = f.max_age_ns > 0 ? f.max_age_ns : std::llround(f.writer_periods * static_cast<double>(wp));
+        if (in.max_age_ns < 2 * wp)
+          diag.error(f.where, ns.name, "inputs." + in.spec.name + ".max_age",
+                     "max_age " + ms_text(in.max_age_ns) + " is less than 2 periods of its writer '" +
+                         g.nodes[static_cast<std::size_t>(t->writer)].spec->name + "' (" + ms_text(wp) +
+                         "): one late tick would make it stale");
+      } else if (driver) {
+        in.max_age_ns = std::max<std::int64_t>(std::llround(kDefaultMaxAgePeriods * static_cast<double>(wp)), kDefaultMaxAgeFloorNs);
+        in.max_age_default = true;
+      }
+      if (in.max_age_ns > 0 && (bn.min_max_age_ns == 0 || in.max_age_ns < bn.min_max_age_ns)) bn.min_max_age_ns = in.max_age_ns;
+    }
+    if (!driver || !ns.guards.any()) continue;
+    if (bn.outputs.empty() || bn.outputs.front().spec.type != MessageType::actuator_command) {
+      diag.error(ns.guards.where, ns.name, "guards", "guards need the driver's first output to be an ActuatorCommand");
+      continue;
+    }
+    const int size = bn.outputs.front().spec.size;
+    auto check_topic = [&](const std::string& topic, const SourceLocation& where, const std::string& key) {
+      const TopicInfo* t = g.topic(topic);
+      if (!t || t->writer < 0) {
+        std::vector<std::string> joint;
+        for (const auto& x : g.topics)
+          if (x.writer >= 0 && x.spec.type == MessageType::joint_state) joint.push_back(x.name);
+        diag.error(where, ns.name, key, "no node writes " + topic + "; " + valid_list(topic, joint));
+      } else if (t->spec.type != MessageType::joint_state || t->spec.size != size) {
+        diag.error(where, ns.name, key,
+                   topic + " is " + describe_port(t->spec) + "; this guard needs JointState[" + std::to_string(size) +
+                       "], one channel per output of the driver");
+      }
+    };
+    const GuardsSpec& gs = ns.guards;
+    if (gs.stall.on) check_topic(gs.stall.measured, gs.stall.measured_where, "guards.stall.measured");
+    if (gs.following_error.on) {
+      check_topic(gs.following_error.reference, gs.following_error.reference_where, "guards.following_error.reference");
+      check_topic(gs.following_error.measured, gs.following_error.measured_where, "guards.following_error.measured");
+    }
+  }
 }
 
 }  // namespace
@@ -120,7 +195,8 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
       bn.failed = true;
       continue;
     }
-    CollectingContext ctx(ns.name, *bn.logger, ns.period_ns * 1e-9, bn.inputs, bn.outputs);
+    CollectingContext ctx(ns.name, *bn.logger, ns.period_ns * 1e-9, g.spec.clock.mode == ClockMode::realtime, bn.inputs,
+                          bn.outputs);
     try {
       block.configure(ctx);
     } catch (const std::exception& e) {
@@ -230,6 +306,8 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
     }
   }
   if (!diag.ok()) throw GraphError(diag);
+  resolve_safety(g, diag);
+  if (!diag.ok()) throw GraphError(diag);
 
   // 4. Dependencies within an instant: writer before reader, except into blocks without direct
   //    feedthrough (they read what was there at the start of the instant). A cycle left over is
@@ -304,7 +382,7 @@ BlockDescription describe_block(const BlockFactory& factory) {
   for (auto& p : d.params) p.target = nullptr;
   std::vector<DeclaredPort> in, out;
   NodeLogger log(factory.name);
-  CollectingContext ctx(factory.name, log, 1e-3, in, out);
+  CollectingContext ctx(factory.name, log, 1e-3, true, in, out);  // describe: as a block would run
   try {
     block->configure(ctx);
   } catch (const std::exception& e) {

@@ -21,7 +21,15 @@ struct DeclaredPort {
   InputBase* input = nullptr;    // exactly one of these is set
   OutputBase* output = nullptr;
   std::string topic;             // from the graph ("" if the graph does not map the port)
+  // Inputs: the freshness bound in force (0 = none), and whether it is the drivers' default.
+  std::int64_t max_age_ns = 0;
+  bool max_age_default = false;
 };
+
+// A driver's command input gets this bound when the graph gives none: kDefaultMaxAgePeriods of
+// its writer's periods, but at least kDefaultMaxAgeFloorNs (docs/safety.md says why).
+constexpr double kDefaultMaxAgePeriods = 5;
+constexpr std::int64_t kDefaultMaxAgeFloorNs = 20'000'000;
 
 struct BuiltNode {
   const NodeSpec* spec = nullptr;
@@ -34,6 +42,7 @@ struct BuiltNode {
   bool failed = false;           // its plugin, parameters or configure() failed: no further checks
   std::string process;
   int order = 0;                 // position in the global schedule
+  std::int64_t min_max_age_ns = 0;  // smallest bound of its inputs (0 = none): the loop-gap rule
 };
 
 struct TopicInfo {

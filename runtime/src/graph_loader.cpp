@@ -89,12 +89,32 @@ bool parse_rate_period_ns(const std::string& text, std::int64_t& ns) {
   return ns > 0;
 }
 
+bool parse_max_age(const std::string& text, FreshnessSpec& out) {
+  double v = 0;
+  std::string suffix;
+  if (parse_number_with_suffix(text, v, suffix) && (suffix == "periods" || suffix == "period")) {
+    if (!(v > 0)) return false;
+    out.writer_periods = v;
+    out.max_age_ns = 0;
+    return true;
+  }
+  std::int64_t ns = 0;
+  if (!parse_duration_ns(text, ns) || ns <= 0) return false;
+  out.max_age_ns = ns;
+  out.writer_periods = 0;
+  return true;
+}
+
 namespace {
 
 const std::vector<std::string> kGraphKeys = {"graph", "description", "include", "clock", "nodes",
                                              "variants", "processes", "qos", "topics", "domain"};
 const std::vector<std::string> kNodeKeys = {"plugin", "params", "inputs", "outputs", "rate",
-                                            "period", "description"};
+                                            "period", "description", "max_age", "on_stale", "guards"};
+// Node keys that --set addresses directly (node.KEY=value) instead of a parameter.
+const std::vector<std::string> kSettableNodeKeys = {"max_age", "on_stale", "guards"};
+const std::vector<std::string> kInputKeys = {"topic", "max_age"};
+const std::vector<std::string> kGuardKinds = {"saturation", "stall", "following_error"};
 const std::vector<std::string> kClockKeys = {"mode", "period", "duration"};
 const std::vector<std::string> kQosKeys = {"reliability", "history", "depth"};
 const std::vector<std::string> kVariantKeys = {"description", "nodes", "clock", "processes", "qos", "topics"};
@@ -201,7 +221,7 @@ YAML::Node unmarked_copy(const YAML::Node& n) {
 void overlay(YAML::Node dst, const YAML::Node& src) {
   for (auto it = src.begin(); it != src.end(); ++it) {
     std::string key = it->first.as<std::string>();
-    const YAML::Node& value = it->second;
+    const YAML::Node value = it->second;  // a copy: it-> is a proxy temporary
     if (value.IsNull()) {
       dst.remove(key);
     } else if (value.IsMap() && dst[key] && dst[key].IsMap()) {
@@ -363,8 +383,13 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
       } else {
         YAML::Node node;
         node.reset(root["nodes"][head]);
-        if (!node["params"] || !node["params"].IsMap()) node["params"] = YAML::Node(YAML::NodeType::Map);
-        target.reset(node["params"]);
+        const std::string first = rest.substr(0, rest.find('.'));
+        if (contains(kSettableNodeKeys, first)) {
+          target.reset(node);  // node.max_age=20ms, node.on_stale=hold_safe, node.guards.stall=null
+        } else {
+          if (!node["params"] || !node["params"].IsMap()) node["params"] = YAML::Node(YAML::NodeType::Map);
+          target.reset(node["params"]);
+        }
       }
     }
     // Walk the dotted path, creating maps as needed.
@@ -392,7 +417,7 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
     } else {
       for (auto it = clock.begin(); it != clock.end(); ++it) {
         std::string key = it->first.Scalar();
-        const YAML::Node& v = it->second;
+        const YAML::Node v = it->second;  // a copy: it-> is a proxy temporary
         SourceLocation where = location_of(path, v);
         if (key == "mode") {
           std::string m = v.IsScalar() ? v.Scalar() : "";
@@ -457,12 +482,126 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
     else
       for (auto it = topics.begin(); it != topics.end(); ++it) {
         QosSpec q = g.default_qos;
-        const YAML::Node& t = it->second;
+        const YAML::Node t = it->second;  // a copy: it-> is a proxy temporary
         if (t.IsMap() && t["qos"]) parse_qos(t["qos"], "topics." + it->first.Scalar() + ".qos", q);
         else diag.error(location_of(path, t), "", "topics." + it->first.Scalar(), "expected {qos: {...}}");
         g.topic_qos[it->first.Scalar()] = q;
       }
   }
+
+  auto parse_freshness = [&](const YAML::Node& v, const std::string& node, const std::string& key, FreshnessSpec& out) {
+    out.where = location_of(path, v);
+    if (!v.IsScalar() || !parse_max_age(v.Scalar(), out))
+      diag.error(out.where, node, key,
+                 "expected a duration such as 20ms or 0.5s, or a number of the writer's periods such as '5 periods', "
+                 "found '" + (v.IsScalar() ? v.Scalar() : std::string("a non-scalar")) + "'");
+  };
+  auto parse_input_map = [&](const YAML::Node& v, const std::string& node, const std::string& key, PortMapping& m) {
+    for (auto k = v.begin(); k != v.end(); ++k) {
+      const std::string sub = k->first.Scalar();
+      if (sub == "topic") {
+        m.topic = k->second.IsScalar() ? k->second.Scalar() : "";
+        m.where = location_of(path, k->second);
+      } else if (sub == "max_age") {
+        parse_freshness(k->second, node, key + ".max_age", m.freshness);
+      } else {
+        diag.error(location_of(path, k->first), node, key + "." + sub, "unknown input key; " + valid_list(sub, kInputKeys));
+      }
+    }
+    if (!v["topic"]) diag.error(location_of(path, v), node, key, "an input map needs 'topic'");
+  };
+  // A guard's number, duration or topic: reported at its own position when wrong.
+  auto guard_number = [&](const YAML::Node& g, const std::string& node, const std::string& key, const char* name,
+                          double& out, bool required) {
+    const YAML::Node v = g[name];
+    if (!v || v.IsNull()) {
+      if (required) diag.error(location_of(path, g), node, key + "." + name, "missing: this guard needs it");
+      return;
+    }
+    try {
+      out = v.as<double>();
+      if (!std::isfinite(out) || out <= 0) throw YAML::Exception(v.Mark(), "range");
+    } catch (const YAML::Exception&) {
+      diag.error(location_of(path, v), node, key + "." + name,
+                 "expected a number > 0, found '" + (v.IsScalar() ? v.Scalar() : std::string("a non-scalar")) + "'");
+    }
+  };
+  auto guard_duration = [&](const YAML::Node& g, const std::string& node, const std::string& key, const char* name,
+                            std::int64_t& out) {
+    const YAML::Node v = g[name];
+    if (!v || v.IsNull()) {
+      diag.error(location_of(path, g), node, key + "." + name, "missing: this guard needs it");
+      return;
+    }
+    if (!v.IsScalar() || !parse_duration_ns(v.Scalar(), out) || out <= 0)
+      diag.error(location_of(path, v), node, key + "." + name,
+                 "expected a duration such as 0.5s or 200ms, found '" + (v.IsScalar() ? v.Scalar() : std::string("?")) + "'");
+  };
+  auto guard_topic = [&](const YAML::Node& g, const std::string& node, const std::string& key, const char* name,
+                         std::string& out, SourceLocation& where) {
+    const YAML::Node v = g[name];
+    where = location_of(path, v ? v : g);
+    out = v && v.IsScalar() ? v.Scalar() : "";
+    if (out.empty() || out[0] != '/')
+      diag.error(where, node, key + "." + name, "expected a JointState topic starting with '/', found '" + out + "'");
+  };
+  auto check_guard_keys = [&](const YAML::Node& g, const std::string& node, const std::string& key,
+                              const std::vector<std::string>& valid) {
+    for (auto k = g.begin(); k != g.end(); ++k)
+      if (!contains(valid, k->first.Scalar()))
+        diag.error(location_of(path, k->first), node, key + "." + k->first.Scalar(),
+                   "unknown key of this guard; " + valid_list(k->first.Scalar(), valid));
+  };
+  auto parse_guards = [&](const YAML::Node& gd, const std::string& node, GuardsSpec& out) {
+    out.where = location_of(path, gd);
+    if (!gd.IsMap()) {
+      diag.error(out.where, node, "guards", "expected a map {saturation: {...}, stall: {...}, following_error: {...}}");
+      return;
+    }
+    for (auto it = gd.begin(); it != gd.end(); ++it) {
+      const std::string kind = it->first.Scalar();
+      const std::string key = "guards." + kind;
+      const YAML::Node g = it->second;  // a copy: it-> is a proxy temporary
+      if (!contains(kGuardKinds, kind)) {
+        diag.error(location_of(path, it->first), node, key, "unknown guard; " + valid_list(kind, kGuardKinds));
+        continue;
+      }
+      if (g.IsNull()) continue;  // a variant or --set turned it off
+      if (!g.IsMap()) {
+        diag.error(location_of(path, g), node, key, "expected a map of the guard's settings, or null (off)");
+        continue;
+      }
+      if (kind == "saturation") {
+        SaturationGuardSpec& s = out.saturation;
+        s.on = true;
+        s.where = location_of(path, it->first);
+        check_guard_keys(g, node, key, {"level", "window", "fraction"});
+        guard_number(g, node, key, "level", s.level, true);
+        guard_duration(g, node, key, "window", s.window_ns);
+        guard_number(g, node, key, "fraction", s.fraction, false);
+        if (s.fraction > 1.0)
+          diag.error(location_of(path, g["fraction"]), node, key + ".fraction", "expected a fraction in (0, 1]");
+      } else if (kind == "stall") {
+        StallGuardSpec& s = out.stall;
+        s.on = true;
+        s.where = location_of(path, it->first);
+        check_guard_keys(g, node, key, {"measured", "min_command", "min_motion", "for"});
+        guard_topic(g, node, key, "measured", s.measured, s.measured_where);
+        guard_number(g, node, key, "min_command", s.min_command, true);
+        guard_number(g, node, key, "min_motion", s.min_motion, true);
+        guard_duration(g, node, key, "for", s.for_ns);
+      } else {
+        FollowingErrorGuardSpec& s = out.following_error;
+        s.on = true;
+        s.where = location_of(path, it->first);
+        check_guard_keys(g, node, key, {"reference", "measured", "max", "for"});
+        guard_topic(g, node, key, "reference", s.reference, s.reference_where);
+        guard_topic(g, node, key, "measured", s.measured, s.measured_where);
+        guard_number(g, node, key, "max", s.max, true);
+        guard_duration(g, node, key, "for", s.for_ns);
+      }
+    }
+  };
 
   // nodes
   const YAML::Node nodes = root["nodes"];
@@ -473,7 +612,7 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
       NodeSpec n;
       n.name = it->first.Scalar();
       n.where = location_of(path, it->first);
-      const YAML::Node& body = it->second;
+      const YAML::Node body = it->second;  // a copy: it-> is a proxy temporary
       if (!body.IsMap()) {
         diag.error(n.where, n.name, "", "a node must be a map with at least 'plugin'");
         continue;
@@ -498,13 +637,16 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
           diag.error(location_of(path, ports), n.name, dir, "expected a map port -> topic");
           continue;
         }
+        const bool inputs = std::string(dir) == "inputs";
         for (auto p = ports.begin(); p != ports.end(); ++p) {
-          PortMapping m{p->first.Scalar(), p->second.IsScalar() ? p->second.Scalar() : "",
-                        location_of(path, p->second)};
+          const std::string key = std::string(dir) + "." + p->first.Scalar();
+          PortMapping m{p->first.Scalar(), p->second.IsScalar() ? p->second.Scalar() : "", location_of(path, p->second), {}};
+          if (inputs && p->second.IsMap()) parse_input_map(p->second, n.name, key, m);
           if (m.topic.empty() || m.topic[0] != '/')
-            diag.error(m.where, n.name, std::string(dir) + "." + m.port,
-                       "a topic name is a string starting with '/', found '" + m.topic + "'");
-          (std::string(dir) == "inputs" ? n.inputs : n.outputs).push_back(m);
+            diag.error(m.where, n.name, key,
+                       "a topic name is a string starting with '/', found '" + m.topic + "'" +
+                           (inputs ? " (or a map {topic: /t, max_age: 20ms})" : ""));
+          (inputs ? n.inputs : n.outputs).push_back(m);
         }
       }
       if (body["rate"] && body["period"])
@@ -518,6 +660,15 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
           diag.error(location_of(path, p), n.name, "period", "expected a duration such as 1ms or 0.2s");
       }
       if (n.period_ns == 0) n.period_ns = g.clock.period_ns;
+      if (const YAML::Node a = body["max_age"]; a && !a.IsNull()) parse_freshness(a, n.name, "max_age", n.freshness);
+      if (const YAML::Node o = body["on_stale"]; o && !o.IsNull()) {
+        n.on_stale_where = location_of(path, o);
+        const std::string v = o.IsScalar() ? o.Scalar() : "";
+        if (v == "fault") n.on_stale = OnStale::fault;
+        else if (v == "hold_safe") n.on_stale = OnStale::hold_safe;
+        else diag.error(n.on_stale_where, n.name, "on_stale", "expected fault or hold_safe, found '" + v + "'");
+      }
+      if (const YAML::Node gd = body["guards"]; gd && !gd.IsNull()) parse_guards(gd, n.name, n.guards);
       if (g.clock.period_ns > 0 && n.period_ns % 1000 != 0)
         diag.error(location_of(path, body["rate"] ? body["rate"] : body["period"]), n.name, "rate",
                    "the period must be a whole number of microseconds");

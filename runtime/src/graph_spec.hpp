@@ -19,13 +19,60 @@ struct QosSpec {
   bool keep_all = false;
   int depth = 1;
   int writer_history = 0;  // samples a writer keeps for repairs to reliable observers (0 = 256)
+  // Realtime freshness across processes (docs/safety.md): a DDS deadline and a MANUAL_BY_TOPIC
+  // liveliness lease of this length (0 = none, the DDS defaults).
+  std::int64_t deadline_ns = 0;
+};
+
+// How old an input's sample may be before the runtime calls it stale (docs/safety.md): a
+// duration, or a number of its writer's periods. Unset: no bound (drivers get a default).
+struct FreshnessSpec {
+  std::int64_t max_age_ns = 0;
+  double writer_periods = 0;
+  SourceLocation where;
+  bool set() const { return max_age_ns > 0 || writer_periods > 0; }
 };
 
 struct PortMapping {
   std::string port;
   std::string topic;
   SourceLocation where;
+  FreshnessSpec freshness;  // inputs only: `inputs: {port: {topic: /t, max_age: 20ms}}`
 };
+
+// Guards of a driver node (docs/safety.md), evaluated by the runtime after each of its steps on
+// its applied output (first output port) and the topics named here. Each is off when absent.
+struct SaturationGuardSpec {
+  bool on = false;
+  double level = 0;                 // |applied| >= level counts as saturated (the output's unit)
+  std::int64_t window_ns = 0;       // over this much of the recent past ...
+  double fraction = 0.5;            // ... saturated at least this fraction of the time: fault
+  SourceLocation where;
+};
+struct StallGuardSpec {
+  bool on = false;
+  std::string measured;             // JointState topic: position of each channel's shaft
+  double min_command = 0;           // |applied| >= this counts as commanded
+  double min_motion = 0;            // the shaft must move at least this much (measured's unit) ...
+  std::int64_t for_ns = 0;          // ... within this long of being commanded
+  SourceLocation where, measured_where;
+};
+struct FollowingErrorGuardSpec {
+  bool on = false;
+  std::string reference, measured;  // JointState topics, positions compared channel by channel
+  double max = 0;                   // |reference - measured| above this ...
+  std::int64_t for_ns = 0;          // ... for longer than this: fault
+  SourceLocation where, reference_where, measured_where;
+};
+struct GuardsSpec {
+  SaturationGuardSpec saturation;
+  StallGuardSpec stall;
+  FollowingErrorGuardSpec following_error;
+  SourceLocation where;
+  bool any() const { return saturation.on || stall.on || following_error.on; }
+};
+
+enum class OnStale { fault, hold_safe };
 
 struct NodeSpec {
   std::string name;
@@ -35,6 +82,10 @@ struct NodeSpec {
   std::vector<PortMapping> inputs;
   std::vector<PortMapping> outputs;
   std::int64_t period_ns = 0;   // after loading: never 0 (the clock period when unset)
+  FreshnessSpec freshness;      // node-level max_age: every input without its own
+  OnStale on_stale = OnStale::fault;
+  SourceLocation on_stale_where;
+  GuardsSpec guards;
 };
 
 enum class ClockMode { lockstep, realtime };
@@ -84,6 +135,8 @@ Definitions load_definitions(const std::string& path, Diagnostics& diag);
 // "1ms", "0.2 s", "5" (seconds) -> ns; "10kHz", "100 Hz", "1000" -> period in ns. false on junk.
 bool parse_duration_ns(const std::string& text, std::int64_t& ns);
 bool parse_rate_period_ns(const std::string& text, std::int64_t& ns);
+// max_age: a duration ("20ms") or "N periods" (N > 0, of the writer). false on junk.
+bool parse_max_age(const std::string& text, FreshnessSpec& out);
 
 SourceLocation location_of(const std::string& file, const YAML::Node& node);
 

@@ -255,3 +255,63 @@ TEST(Validator, CanonicalUnits) {
 }
 
 }  // namespace
+
+namespace {
+
+const char* kFreshness = R"(
+clock: {period: 1ms}
+nodes:
+  src: {plugin: test.source, outputs: {out: /x}}
+  slow: {plugin: test.source, rate: 10Hz, outputs: {out: /s}}
+  d: {plugin: test.driver, inputs: {in: /x}, outputs: {out: /y}}
+  e: {plugin: test.driver, inputs: {in: /s}, outputs: {out: /z}}
+  f:
+    plugin: test.gain
+    max_age: 3 periods
+    inputs: {in: {topic: /x, max_age: 4ms}}
+    outputs: {out: /w}
+  h: {plugin: test.gain, max_age: 3 periods, inputs: {in: /s}, outputs: {out: /v}}
+  n: {plugin: test.gain, inputs: {in: /x}, outputs: {out: /u}}
+)";
+
+const DeclaredPort& input_of(const BuiltGraph& g, const std::string& node) {
+  for (const auto& n : g.nodes)
+    if (n.spec->name == node) return n.inputs.front();
+  throw std::runtime_error("no node " + node);
+}
+
+}  // namespace
+
+TEST(GraphLoader, FreshnessBoundsDefaultForDriversAndResolveWritersPeriods) {
+  fs::path f = write_temp("freshness.yaml", kFreshness);
+  PluginRegistry registry({SERVOFLOW_TEST_PLUGIN_DIR});
+  BuiltGraph g = build_graph(load_graph(f.string()), registry);
+  // A driver's input without a bound: 5 of its writer's periods, at least 20 ms.
+  EXPECT_EQ(input_of(g, "d").max_age_ns, 20'000'000);
+  EXPECT_TRUE(input_of(g, "d").max_age_default);
+  EXPECT_EQ(input_of(g, "e").max_age_ns, 500'000'000);
+  // The input's own bound wins over the node's; "N periods" is of the writer.
+  EXPECT_EQ(input_of(g, "f").max_age_ns, 4'000'000);
+  EXPECT_FALSE(input_of(g, "f").max_age_default);
+  EXPECT_EQ(input_of(g, "h").max_age_ns, 300'000'000);
+  EXPECT_EQ(input_of(g, "n").max_age_ns, 0) << "only drivers get a default";
+  EXPECT_EQ(g.spec.find_node("d")->on_stale, OnStale::fault);
+}
+
+TEST(GraphLoader, SetReachesANodesSafetyKeys) {
+  fs::path f = write_temp("freshness.yaml", kFreshness);
+  LoadOptions o;
+  o.sets = {"d.max_age=50ms", "d.on_stale=hold_safe", "d.guards.saturation={level: 0.9, window: 0.2s}", "d.gain=2"};
+  PluginRegistry registry({SERVOFLOW_TEST_PLUGIN_DIR});
+  BuiltGraph g = build_graph(load_graph(f.string(), o), registry);
+  EXPECT_EQ(input_of(g, "d").max_age_ns, 50'000'000);
+  EXPECT_FALSE(input_of(g, "d").max_age_default);
+  const NodeSpec& d = *g.spec.find_node("d");
+  EXPECT_EQ(d.on_stale, OnStale::hold_safe);
+  EXPECT_TRUE(d.guards.saturation.on);
+  EXPECT_DOUBLE_EQ(d.guards.saturation.level, 0.9);
+  EXPECT_EQ(d.guards.saturation.window_ns, 200'000'000);
+  EXPECT_DOUBLE_EQ(d.params["gain"].as<double>(), 2.0) << "other keys are still parameters";
+  o.sets = {"d.guards.saturation=null"};
+  EXPECT_FALSE(load_graph(f.string(), o).find_node("d")->guards.any()) << "null turns a guard off";
+}

@@ -65,6 +65,9 @@ class ConfigureContext {
   virtual const std::string& node_name() const = 0;
   virtual Logger& log() = 0;
   virtual double period() const = 0;  // the block's step, s (known before the run starts)
+  // Whether the run follows the wall clock (clock.mode realtime); false in lockstep, where time
+  // is simulated and runs as fast as the CPU allows. Hardware blocks refuse lockstep here.
+  virtual bool realtime() const { return false; }
 
  protected:
   virtual void declare_input(const PortSpec& spec, InputBase& port) = 0;

@@ -5,6 +5,7 @@
 //   test.fault    passes in through; returns a fault from t >= at
 //   test.throw    passes in through; throws from t >= at
 //   test.nan      out = NaN from t >= at
+//   test.driver   out = gain * in, role driver (safe state: out = 0)
 
 #include <cmath>
 #include <limits>
@@ -95,6 +96,12 @@ class Nan : public Gain {
   }
 };
 
+class Driver : public Gain {
+ public:
+  Role role() const override { return Role::driver; }
+  void safe_state() override { out_->value.setZero(); }
+};
+
 }  // namespace
 }  // namespace servoflow
 
@@ -103,4 +110,5 @@ SERVOFLOW_PLUGIN("test", SERVOFLOW_BLOCK("test.source", servoflow::Source, "ramp
                  SERVOFLOW_BLOCK("test.delay", servoflow::Delay, "one-tick delay, no direct feedthrough"),
                  SERVOFLOW_BLOCK("test.fault", servoflow::Fault, "faults from t >= at"),
                  SERVOFLOW_BLOCK("test.throw", servoflow::Throw, "throws from t >= at"),
-                 SERVOFLOW_BLOCK("test.nan", servoflow::Nan, "NaN from t >= at"))
+                 SERVOFLOW_BLOCK("test.nan", servoflow::Nan, "NaN from t >= at"),
+                 SERVOFLOW_BLOCK("test.driver", servoflow::Driver, "gain with the driver role (safe state 0)"))
