@@ -27,6 +27,7 @@
 #include "node_logger.hpp"
 #include "recorder.hpp"
 #include "servoflow/runner.hpp"
+#include "supervisor.hpp"
 #include "transport.hpp"
 
 namespace servoflow {
@@ -194,12 +195,21 @@ struct LocalTopic {
   int writer_node = -1;
   int record_stream = -1;
   int observer_ring = -1;  // >= 0: written through the ObserverFeed (realtime, no graph reader elsewhere)
+  std::int64_t rx_mono_ns = 0;  // remote: when the sample now in `slot` arrived (CLOCK_MONOTONIC)
 };
 
 struct InputBinding {
   LocalTopic* topic = nullptr;
   std::unique_ptr<SlotBase> latch;  // blocks without direct feedthrough read a copy made at instant start
   const DeclaredPort* decl = nullptr;
+};
+
+// A driver's guards and the topics they read (any process; remote ones through a reader here).
+struct GuardBinding {
+  std::unique_ptr<DriverGuards> guards;
+  LocalTopic* stall_measured = nullptr;
+  LocalTopic* reference = nullptr;
+  LocalTopic* follow_measured = nullptr;
 };
 
 struct OutputBinding {
@@ -215,11 +225,15 @@ struct LocalNode {
   std::vector<OutputBinding> outputs;
   StepContext ctx;
   bool activated = false;
+  // Realtime supervision of a driver (docs/safety.md).
+  bool holding = false;            // on_stale: hold_safe, in its safe state until its inputs are fresh
+  std::int64_t hold_since_ns = 0;  // run time when it went safe
+  GuardBinding guard;
 };
 
 struct GroupAccumulator {
   std::int64_t period_ns = 0;
-  std::int64_t ticks = 0, overruns = 0;
+  std::int64_t ticks = 0, overruns = 0, skipped = 0;
   double sum_late = 0, max_late = 0;
   std::vector<float> late_us;  // preallocated, for the p99
 };
@@ -233,9 +247,16 @@ class Executor {
  private:
   void bind();
   bool start_barrier(std::string& error);
+  void bind_guards(std::map<std::string, LocalTopic*>& by_name);
   bool fetch(InputBinding& in, const LocalNode& reader, std::int64_t t, bool strict, std::string& error);
   void publish(LocalNode& n, std::int64_t t);
   void safe_stop(std::int64_t t);
+  void go_safe(LocalNode& n, std::int64_t t);
+  bool stale_input(LocalNode& n, std::int64_t t, std::int64_t now, std::string& why, bool& writer_completed);
+  WriterInfo writer_info(const LocalTopic& topic);
+  bool on_gap(std::int64_t t, std::int64_t gap, std::int64_t skipped, std::string& error);
+  bool supervise(LocalNode& n, std::int64_t t, std::int64_t now, std::string& error, bool& stop_ok);
+  bool run_guards(LocalNode& n, std::int64_t t, std::string& error);
   bool is_local(const BuiltNode& n) const { return opt_.process.empty() || n.process == opt_.process; }
 
   BuiltGraph& g_;
@@ -249,12 +270,19 @@ class Executor {
   ObserverFeed observer_feed_;  // after topics_: stopped before their writers go
   std::vector<LocalNode> order_;  // local nodes in schedule order
   std::vector<GroupAccumulator> groups_;
+  std::unique_ptr<SyncChannel> sync_;  // realtime, several processes: how each process ended
+  std::string host_;
+  std::int64_t wall_start_ = 0;
 };
 
 void Executor::bind() {
   const std::string participant = "servoflow/" + g_.spec.name + (opt_.process.empty() ? "" : "/" + opt_.process);
   int domain = opt_.domain >= 0 ? opt_.domain : g_.spec.domain;
-  transport_ = std::make_unique<Transport>(domain, participant);
+  // Realtime, one process of several: discovery names the host of a writer that goes silent.
+  transport_ = std::make_unique<Transport>(domain, participant, !lockstep_ && !opt_.process.empty());
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  host_ = host;
 
   std::set<std::string> record_only(opt_.record_topics.begin(), opt_.record_topics.end());
   if (!opt_.record_dir.empty()) recorder_ = std::make_unique<Recorder>(opt_.record_dir);
@@ -277,6 +305,17 @@ void Executor::bind() {
     lt->writer_node = t.writer;
     QosSpec qos = g_.spec.default_qos;
     if (auto it = g_.spec.topic_qos.find(t.name); it != g_.spec.topic_qos.end()) qos = it->second;
+    if (!lockstep_) {
+      // Freshness across processes: a writer offers the tightest bound of its remote readers, a
+      // reader asks for the tightest of its local ones (DDS matches offered <= requested).
+      for (const auto& [ni, pi] : t.readers) {
+        const BuiltNode& r = g_.nodes[static_cast<std::size_t>(ni)];
+        const std::int64_t b = r.inputs[static_cast<std::size_t>(pi)].max_age_ns;
+        const bool counts = local_writer ? !is_local(r) : is_local(r);
+        if (b <= 0 || !counts) continue;
+        qos.deadline_ns = qos.deadline_ns == 0 ? b : std::min(qos.deadline_ns, b);
+      }
+    }
     if (lockstep_ && (remote_reader || !local_writer)) {
       // Lockstep across processes: every sample must arrive, in order.
       qos.reliable = true;
@@ -348,6 +387,7 @@ void Executor::bind() {
     }
     order_.push_back(std::move(ln));
   }
+  bind_guards(by_name);
   multi_process_ = false;
   for (const auto& t : topics_)
     if (t->reader || (t->writer && [&] {
@@ -357,6 +397,40 @@ void Executor::bind() {
           return false;
         }()))
       multi_process_ = true;
+}
+
+// A driver's guards read its applied output and the JointState topics the graph names, written
+// in this process or another (then through a reader of their own, latest sample).
+void Executor::bind_guards(std::map<std::string, LocalTopic*>& by_name) {
+  auto topic = [&](const std::string& name) -> LocalTopic* {
+    if (auto it = by_name.find(name); it != by_name.end()) return it->second;
+    const TopicInfo* info = g_.topic(name);
+    auto lt = std::make_unique<LocalTopic>();
+    lt->name = name;
+    lt->ops = slot_ops(info->spec.type);
+    lt->slot = lt->ops->make(info->spec.size, info->spec.aux_size);
+    lt->writer_node = info->writer;
+    QosSpec q = g_.spec.default_qos;
+    q.reliable = false;  // the latest is all a guard needs
+    q.keep_all = false;
+    q.depth = 1;
+    lt->reader = transport_->make_reader(name, info->spec.type, q);
+    LocalTopic* raw = lt.get();
+    by_name[name] = raw;
+    topics_.push_back(std::move(lt));
+    return raw;
+  };
+  for (auto& n : order_) {
+    const GuardsSpec& gs = n.node->spec->guards;
+    if (n.node->role != Role::driver || !gs.any() || n.outputs.empty()) continue;
+    const int channels = n.node->outputs.front().spec.size;
+    n.guard.guards = std::make_unique<DriverGuards>(gs, n.node->spec->name, channels, n.period_ns);
+    if (gs.stall.on) n.guard.stall_measured = topic(gs.stall.measured);
+    if (gs.following_error.on) {
+      n.guard.reference = topic(gs.following_error.reference);
+      n.guard.follow_measured = topic(gs.following_error.measured);
+    }
+  }
 }
 
 // Lockstep across processes: every process waits until its cross-process writers and readers are
@@ -423,7 +497,8 @@ bool Executor::fetch(InputBinding& in, const LocalNode& reader, std::int64_t t, 
   LocalTopic* topic = in.topic;
   if (!topic || !topic->reader) return true;
   if (!lockstep_) {
-    topic->reader->take_latest(*topic->slot);
+    SampleMeta meta;
+    if (topic->reader->take_latest(*topic->slot, &meta)) topic->rx_mono_ns = meta.receive_mono_ns;
     return true;
   }
   // The sample this reader would see in a single process: every run of the writer at earlier
@@ -491,7 +566,10 @@ void Executor::safe_stop(std::int64_t t) {
     }
     it->activated = false;
   }
-  if (recorder_) recorder_->close();
+  if (recorder_) {
+    recorder_->close();
+    if (!recorder_->error().empty()) spdlog::error("recording incomplete: {}", recorder_->error());
+  }
   observer_feed_.stop();
   for (auto& t : topics_)
     if (t->observer_ring >= 0 && observer_feed_.dropped(t->observer_ring) > 0)
@@ -503,11 +581,165 @@ void Executor::safe_stop(std::int64_t t) {
       spdlog::warn("{}: not every reader acknowledged the last samples within 2 s", t->name);
 }
 
+// Safe state of one driver now, published (its recording shows it, other processes see it).
+void Executor::go_safe(LocalNode& n, std::int64_t t) {
+  try {
+    n.node->handle.block->safe_state();
+  } catch (const std::exception& e) {
+    spdlog::error("[{}] safe_state failed: {}", n.node->spec->name, e.what());
+  }
+  publish(n, t);
+}
+
+WriterInfo Executor::writer_info(const LocalTopic& topic) {
+  WriterInfo w;
+  const BuiltNode& wn = g_.nodes[static_cast<std::size_t>(topic.writer_node)];
+  w.node = wn.spec->name;
+  w.process = is_local(wn) ? "" : wn.process;
+  w.host = host_;
+  if (topic.reader) w.dds = transport_->writers_of(topic.name);
+  return w;
+}
+
+// Judges a node's inputs (realtime): false = all fresh (or not yet heard from). On a stale one,
+// `why` says which and why, and writer_completed tells whether its writer's process ended its
+// run normally. Texts are built only when stale.
+bool Executor::stale_input(LocalNode& n, std::int64_t t, std::int64_t now, std::string& why, bool& writer_completed) {
+  for (auto& in : n.inputs) {
+    const std::int64_t bound = in.decl->max_age_ns;
+    if (bound <= 0 || !in.topic) continue;
+    const SlotBase* slot = in.latch ? in.latch.get() : in.topic->slot.get();
+    if (slot->seq == 0) continue;  // nothing heard yet: a driver outputs its safe zero anyway
+    const bool remote = in.topic->reader != nullptr;
+    if (remote && in.topic->rx_mono_ns == 0) continue;
+    const std::int64_t age = remote ? now - in.topic->rx_mono_ns : t - slot->stamp_ns;
+    if (age <= bound) continue;
+    StaleFacts f;
+    f.reader_node = n.node->spec->name;
+    f.port = in.decl->spec.name;
+    f.topic = in.topic->name;
+    f.max_age_ns = bound;
+    f.max_age_default = in.decl->max_age_default;
+    f.remote = remote;
+    f.seq = slot->seq;
+    f.stamp_ns = slot->stamp_ns;
+    f.age_ns = age;
+    f.now_ns = t;
+    f.writer = writer_info(*in.topic);
+    if (remote) {
+      f.heard_at_ns = in.topic->rx_mono_ns - wall_start_;
+      const ReaderHealth h = in.topic->reader->health();
+      f.alive_writers = h.alive_writers;
+      f.not_alive_writers = h.not_alive_writers;
+      f.matched_writers = h.matched_writers;
+      f.deadlines_missed = h.deadline_missed;
+      if (sync_)
+        for (const auto& [proc, token] : sync_->heard()) {
+          if (proc != f.writer.process) continue;
+          if (token == kSyncCompleted) f.ended = "completed";
+          if (token == kSyncFailed) f.ended = "ended with an error";
+        }
+    }
+    writer_completed = f.ended == "completed";
+    why = stale_message(f);
+    return true;
+  }
+  return false;
+}
+
+// The loop-gap rule: after a stall longer than a driver's bound, whatever it would send was
+// computed from data that old, however fresh the stamps in this process look.
+bool Executor::on_gap(std::int64_t t, std::int64_t gap, std::int64_t skipped, std::string& error) {
+  for (auto& n : order_) {
+    const std::int64_t bound = n.node->min_max_age_ns;
+    if (n.node->role != Role::driver || !n.activated || bound <= 0 || gap <= bound) continue;
+    go_safe(n, t);
+    GapFacts f;
+    f.driver = n.node->spec->name;
+    f.gap_ns = gap;
+    f.skipped_ticks = skipped;
+    f.base_period_ns = g_.base_period_ns;
+    f.max_age_ns = bound;
+    f.now_ns = t;
+    f.host = host_;
+    for (const auto& in : n.inputs)
+      if (in.topic && in.decl->max_age_ns == bound) {
+        f.port = in.decl->spec.name;
+        f.topic = in.topic->name;
+        f.writer_node = g_.nodes[static_cast<std::size_t>(in.topic->writer_node)].spec->name;
+        break;
+      }
+    if (n.node->spec->on_stale == OnStale::fault) {
+      error = "driver '" + f.driver + "' is in its safe state: " + gap_message(f);
+      return false;
+    }
+    if (!n.holding) {
+      n.holding = true;
+      n.hold_since_ns = t;
+      spdlog::warn("[{}] {}; held in its safe state (on_stale: hold_safe) until its inputs are fresh", f.driver,
+                   gap_message(f));
+    }
+  }
+  return true;
+}
+
+// Realtime, before a due node with bounded inputs steps: fresh -> step (a held driver resumes);
+// stale -> a driver goes to its safe state and either stops the run (on_stale: fault, exit 1, or
+// exit 0 when the silent writer's process completed its run) or is held (hold_safe); any other
+// node stops the run.
+bool Executor::supervise(LocalNode& n, std::int64_t t, std::int64_t now, std::string& error, bool& stop_ok) {
+  std::string why;
+  bool completed = false;
+  const std::string& name = n.node->spec->name;
+  if (!stale_input(n, t, now, why, completed)) {
+    if (n.holding) {
+      n.holding = false;
+      spdlog::warn("[{}] inputs fresh again at t = {:.4f} s: resuming after {} in its safe state", name, t * 1e-9,
+                   ms_text(t - n.hold_since_ns));
+    }
+    return true;
+  }
+  if (n.node->role != Role::driver) {
+    error = "node '" + name + "': " + why;
+    return false;
+  }
+  go_safe(n, t);
+  if (n.node->spec->on_stale == OnStale::fault) {
+    error = "driver '" + name + "' is in its safe state: " + why;
+    stop_ok = completed;
+    return false;
+  }
+  if (!n.holding) {
+    n.holding = true;
+    n.hold_since_ns = t;
+    spdlog::warn("[{}] {}; held in its safe state (on_stale: hold_safe) until its inputs are fresh", name, why);
+  }
+  return false;
+}
+
+bool Executor::run_guards(LocalNode& n, std::int64_t t, std::string& error) {
+  GuardBinding& gb = n.guard;
+  if (!gb.guards) return true;
+  auto state = [&](LocalTopic* topic) -> const JointState* {
+    if (!topic) return nullptr;
+    if (topic->reader) topic->reader->take_latest(*topic->slot);
+    return topic->slot->seq > 0 ? &static_cast<const Slot<JointState>&>(*topic->slot).value : nullptr;
+  };
+  const auto& applied = static_cast<const Slot<ActuatorCommand>&>(*n.outputs.front().topic->slot).value;
+  return gb.guards->update(t * 1e-9, applied, state(gb.stall_measured), state(gb.reference), state(gb.follow_measured), error);
+}
+
+namespace {
+// Multiples of p in [a, b), a, b >= 0.
+std::int64_t multiples_in(std::int64_t a, std::int64_t b, std::int64_t p) { return (b + p - 1) / p - (a + p - 1) / p; }
+}  // namespace
+
 RunReport Executor::run() {
   RunReport report;
   lockstep_ = g_.spec.clock.mode == ClockMode::lockstep;
   duration_ns_ = g_.spec.clock.duration_ns;
   bind();
+  if (!lockstep_ && !opt_.process.empty()) sync_ = transport_->make_sync(g_.spec.name);
   observer_feed_.start();
   // Only now, with the participant's threads already started: threads inherit the policy of the
   // thread that creates them, and Fast DDS threads at SCHED_FIFO (spinning on its shared-memory
@@ -552,19 +784,24 @@ RunReport Executor::run() {
     }
   }
 
-  spdlog::info("running '{}'{} in {} mode: {} nodes, {} s{}", g_.spec.name,
-               opt_.process.empty() ? "" : " (process " + opt_.process + ")", lockstep_ ? "lockstep" : "realtime",
-               order_.size(), duration_ns_ * 1e-9, recorder_ ? ", recording to " + recorder_->dir() : "");
   const std::int64_t base = g_.base_period_ns;
   const std::int64_t instants = duration_ns_ / base;  // t = 0 .. duration inclusive
   for (auto& gacc : groups_)
     gacc.late_us.reserve(static_cast<std::size_t>(std::min<std::int64_t>(instants / (gacc.period_ns / base) + 2, 10'000'000)));
   const bool show_progress = opt_.progress && isatty(STDERR_FILENO) && lockstep_;
   const std::int64_t wall_start = now_ns();
+  wall_start_ = wall_start;
+  // The start on CLOCK_MONOTONIC: run time t of this process = monotonic - start (a test or an
+  // operator can relate a kill or a log line to the recording).
+  spdlog::info("running '{}'{} in {} mode: {} nodes, {} s{}; t = 0 at monotonic {:.6f} s", g_.spec.name,
+               opt_.process.empty() ? "" : " (process " + opt_.process + ")", lockstep_ ? "lockstep" : "realtime",
+               order_.size(), duration_ns_ * 1e-9, recorder_ ? ", recording to " + recorder_->dir() : "",
+               wall_start * 1e-9);
   std::int64_t next_progress = wall_start + 500'000'000;
   std::int64_t t = 0;
   std::int64_t last_t = 0;
-  bool faulted = false;
+  std::int64_t prev_wake = 0, longest_gap = 0;
+  bool faulted = false, stop_ok = false;
 
   for (std::int64_t k = 0; k <= instants && !faulted; ++k) {
     t = k * base;
@@ -573,11 +810,30 @@ RunReport Executor::run() {
                        std::to_string(t * 1e-9) + " s";
       break;
     }
-    std::int64_t late = 0;
+    std::int64_t late = 0, now = 0;
     if (!lockstep_) {
       std::int64_t deadline = wall_start + t;
       sleep_until_ns(deadline);
-      late = now_ns() - deadline;
+      now = now_ns();
+      late = now - deadline;
+      std::int64_t skipped = 0;
+      if (late >= base && k < instants) {
+        // A whole tick or more behind: never run the missed ticks back to back (a burst on stale
+        // inputs); count them and carry on at the instant due now.
+        const std::int64_t k2 = std::min(instants, (now - wall_start) / base);
+        for (auto& gacc : groups_) gacc.skipped += multiples_in(k * base, k2 * base, gacc.period_ns);
+        skipped = k2 - k;
+        k = k2;
+        t = k * base;
+        late = now - (wall_start + t);
+      }
+      if (prev_wake > 0) longest_gap = std::max(longest_gap, now - prev_wake);
+      if (prev_wake > 0 && !on_gap(t, now - prev_wake, skipped, error)) {
+        faulted = true;
+        last_t = t;
+        break;
+      }
+      prev_wake = now;
     }
     // Phase 1: blocks without direct feedthrough see what was published before this instant.
     for (auto& n : order_) {
@@ -599,6 +855,13 @@ RunReport Executor::run() {
         for (auto& in : n.inputs)
           if (!fetch(in, n, t, false, error)) faulted = true;
       if (faulted) break;
+      if (!lockstep_ && n.node->min_max_age_ns > 0 && !supervise(n, t, now, error, stop_ok)) {
+        if (!error.empty()) {
+          faulted = true;
+          break;
+        }
+        continue;  // held in its safe state this tick
+      }
       if (n.node->role == Role::driver) {
         for (auto& in : n.inputs) {
           const SlotBase* s = in.latch ? in.latch.get() : (in.topic ? in.topic->slot.get() : nullptr);
@@ -630,8 +893,13 @@ RunReport Executor::run() {
       }
       publish(n, t);
       ++n.ctx.tick;
+      if (!run_guards(n, t, error)) {
+        faulted = true;
+        break;
+      }
     }
     last_t = t;
+    if (recorder_) recorder_->service();
     // Statistics per group due at this instant.
     std::int64_t done = lockstep_ ? 0 : now_ns();
     for (auto& gacc : groups_) {
@@ -659,17 +927,22 @@ RunReport Executor::run() {
   if (show_progress) std::fprintf(stderr, "\r%70s\r", "");
   report.wall_s = (now_ns() - wall_start) * 1e-9;
   report.simulated_s = last_t * 1e-9;
+  report.longest_gap_ms = longest_gap * 1e-6;
   if (faulted) {
-    report.exit_code = kExitError;
-    report.message = error;
-    spdlog::error("{}; drivers to safe state", error);
+    report.exit_code = stop_ok ? kExitOk : kExitError;
+    report.message = stop_ok ? "stopped at t = " + std::to_string(last_t * 1e-9) + " s: " + error : error;
+    if (stop_ok) spdlog::info("{}; drivers to safe state", error);
+    else spdlog::error("{}; drivers to safe state", error);
   }
+  // Tell the other processes how this one ended before its writers go quiet.
+  if (sync_) sync_->announce(opt_.process, faulted && !stop_ok ? kSyncFailed : kSyncCompleted);
   safe_stop(last_t);
   for (auto& gacc : groups_) {
     GroupStats s;
     s.rate_hz = 1e9 / static_cast<double>(gacc.period_ns);
     s.ticks = gacc.ticks;
     s.overruns = gacc.overruns;
+    s.skipped = gacc.skipped;
     if (!lockstep_ && gacc.ticks > 0) {
       s.jitter_mean_us = gacc.sum_late / static_cast<double>(gacc.ticks);
       s.jitter_max_us = gacc.max_late;

@@ -43,6 +43,24 @@ std::int64_t realtime_ns() {
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
+std::int64_t monotonic_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+eprosima::fastrtps::Duration_t duration_of(std::int64_t ns) {
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000));
+}
+
+// Realtime freshness across processes: the writer offers, and the reader requests, a deadline
+// and a MANUAL_BY_TOPIC lease of the bound (docs/safety.md). MANUAL_BY_TOPIC: each write asserts
+// liveliness, so a writer that is alive but hung loses it too (AUTOMATIC would not notice).
+template <class Qos> void set_freshness(Qos& q, const QosSpec& spec) {
+  if (spec.deadline_ns <= 0) return;
+  q.deadline().period = duration_of(spec.deadline_ns);
+  q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = duration_of(spec.deadline_ns);
+}
 
 template <class Vec, class Seq> void to_seq(const Vec& v, Seq& out) {
   out.assign(v.data(), v.data() + v.size());
@@ -112,6 +130,8 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* pub, const QosSpec& q) {
   // the writer still has it in its history.
   w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   w.data_sharing().off();
+  set_freshness(w, q);
+  if (q.deadline_ns > 0) w.liveliness().announcement_period = duration_of(std::max<std::int64_t>(q.deadline_ns / 2, 1'000'000));
   return w;
 }
 
@@ -122,6 +142,7 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber* sub, const QosSpec& q) {
   r.history().depth = q.depth;
   r.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   r.data_sharing().off();
+  set_freshness(r, q);
   return r;
 }
 
@@ -185,7 +206,11 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
  public:
   TypedReader(fdds::Subscriber* sub, fdds::Topic* topic, const QosSpec& qos) : sub_(sub), keep_last_(!qos.keep_all) {
     depth_ = static_cast<std::size_t>(qos.depth);
-    reader_ = sub->create_datareader(topic, reader_qos(sub, qos), this, fdds::StatusMask::data_available());
+    // Each mask from fresh temporaries: StatusMask::operator<< modifies its left operand.
+    fdds::StatusMask mask = fdds::StatusMask::data_available();
+    mask << fdds::StatusMask::subscription_matched();
+    if (qos.deadline_ns > 0) mask << fdds::StatusMask::requested_deadline_missed() << fdds::StatusMask::liveliness_changed();
+    reader_ = sub->create_datareader(topic, reader_qos(sub, qos), this, mask);
     if (!reader_) throw std::runtime_error("DDS: cannot create a reader for " + topic->get_name());
   }
   ~TypedReader() override {
@@ -205,6 +230,8 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
       s.slot.stamp_ns = wire.header().stamp_ns();
       s.meta.publish_ns = wire.header().publish_ns();
       s.meta.receive_ns = realtime_ns();
+      s.meta.receive_mono_ns = monotonic_ns();
+      last_receive_.store(s.meta.receive_mono_ns, std::memory_order_relaxed);
       std::string src = wire.header().source().to_string();
       std::snprintf(s.meta.source, sizeof s.meta.source, "%s", src.c_str());
       from_wire(wire, s.slot.value);
@@ -242,6 +269,25 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
     reader_->get_subscription_matched_status(st);
     return st.current_count;
   }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& st) override {
+    matched_.store(st.current_count, std::memory_order_relaxed);
+  }
+  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& st) override {
+    deadline_missed_.store(st.total_count, std::memory_order_relaxed);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& st) override {
+    alive_.store(st.alive_count, std::memory_order_relaxed);
+    not_alive_.store(st.not_alive_count, std::memory_order_relaxed);
+  }
+  ReaderHealth health() const override {
+    ReaderHealth h;
+    h.last_receive_mono_ns = last_receive_.load(std::memory_order_relaxed);
+    h.deadline_missed = deadline_missed_.load(std::memory_order_relaxed);
+    h.alive_writers = alive_.load(std::memory_order_relaxed);
+    h.not_alive_writers = not_alive_.load(std::memory_order_relaxed);
+    h.matched_writers = matched_.load(std::memory_order_relaxed);
+    return h;
+  }
 
  private:
   static void assign(SlotBase& dst, const Slot<T>& src) {
@@ -262,6 +308,8 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Entry> queue_;
+  std::atomic<std::int64_t> last_receive_{0}, deadline_missed_{0};
+  std::atomic<int> alive_{0}, not_alive_{0}, matched_{0};
 };
 
 class DdsSync : public SyncChannel, public fdds::DataReaderListener {
@@ -302,8 +350,7 @@ class DdsSync : public SyncChannel, public fdds::DataReaderListener {
     while (r->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
-      long long& v = heard_[t.process().to_string()];
-      v = std::max<long long>(v, t.tick());
+      heard_[t.process().to_string()] = t.tick();  // the latest: ready (0), then how it ended (< 0)
     }
   }
 
@@ -480,6 +527,15 @@ bool Transport::message_type_of(const std::string& type_name, MessageType& out) 
 
 std::vector<DiscoveredEndpoint> Transport::discovered() const {
   return impl_->discovery ? impl_->discovery->snapshot() : std::vector<DiscoveredEndpoint>{};
+}
+
+std::string Transport::writers_of(const std::string& topic) const {
+  std::string out;
+  for (const auto& e : discovered())
+    if (e.writer && e.topic == dds_topic_name(topic))
+      out += (out.empty() ? "" : ", ") + (e.participant.empty() ? e.guid : e.participant) + " @ " +
+             (e.host.empty() ? "unknown host" : e.host);
+  return out;
 }
 
 std::string Transport::dds_type_name(MessageType type) {

@@ -32,7 +32,17 @@ class TopicWriter {
 struct SampleMeta {
   std::int64_t publish_ns = 0;  // writer's CLOCK_REALTIME at write()
   std::int64_t receive_ns = 0;  // reader's CLOCK_REALTIME when the middleware handed it over
+  std::int64_t receive_mono_ns = 0;  // the same instant on this host's CLOCK_MONOTONIC
   char source[32] = {};         // writer's node name
+};
+
+// What a reader knows about its writers, updated by the middleware's threads (atomics).
+struct ReaderHealth {
+  std::int64_t last_receive_mono_ns = 0;  // CLOCK_MONOTONIC of the newest sample's arrival, 0 = none yet
+  std::int64_t deadline_missed = 0;       // DDS requested-deadline-missed count (QosSpec::deadline_ns)
+  int alive_writers = 0;                  // DDS liveliness: writers asserting within their lease
+  int not_alive_writers = 0;              // ... and those that stopped (died, froze, lost the network)
+  int matched_writers = 0;                // writers matched now (a SIGKILLed one stays for the participant lease)
 };
 
 class TopicReader {
@@ -45,14 +55,19 @@ class TopicReader {
   // Blocks until a sample is queued or the timeout passes; true if one is queued.
   virtual bool wait(std::chrono::nanoseconds timeout) = 0;
   virtual int matched_writers() const = 0;
+  virtual ReaderHealth health() const = 0;
 };
 
-// Readiness of the processes of one graph (lockstep start barrier).
+// Readiness of the processes of one graph (lockstep start barrier), and how each ended (so a
+// realtime reader can tell a writer whose run completed from one that went silent).
+constexpr long long kSyncReady = 0;
+constexpr long long kSyncCompleted = -1;
+constexpr long long kSyncFailed = -2;
 class SyncChannel {
  public:
   virtual ~SyncChannel() = default;
   virtual void announce(const std::string& process, long long tick) = 0;
-  // Processes heard from so far (with the highest tick each announced).
+  // Processes heard from so far, with the latest token each announced.
   virtual std::vector<std::pair<std::string, long long>> heard() = 0;
 };
 
@@ -82,6 +97,8 @@ class Transport {
 
   // Endpoints currently alive on the domain (empty unless constructed with discovery).
   std::vector<DiscoveredEndpoint> discovered() const;
+  // "participant @ host" of each writer of a graph topic seen by discovery ("" none, or no discovery).
+  std::string writers_of(const std::string& topic) const;
   // The graph topic of a DDS topic name ("sf/motor/voltage" -> "/motor/voltage"; "" if not servoflow's).
   static std::string graph_topic_name(const std::string& dds_topic);
   // MessageType of a discovered type name; false if it is not a servoflow message type.

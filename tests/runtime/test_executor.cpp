@@ -182,11 +182,35 @@ TEST(Executor, RealtimeRunReportsPerGroupStatistics) {
   RunReport r = run_graph(o);
   ASSERT_EQ(r.exit_code, 0) << r.message;
   ASSERT_EQ(r.groups.size(), 2u);
+  // Every instant was either run or, when the loop was a whole tick late, skipped and counted.
   std::int64_t t10k = 0, t1k = 0;
-  for (const auto& g : r.groups) (g.rate_hz > 5000 ? t10k : t1k) = g.ticks;
+  for (const auto& g : r.groups) (g.rate_hz > 5000 ? t10k : t1k) = g.ticks + g.skipped;
   EXPECT_EQ(t10k, 2001);
   EXPECT_EQ(t1k, 201);
   EXPECT_GE(r.wall_s, 0.2) << "realtime follows the wall clock";
 }
 
 }  // namespace
+
+// A guard on a driver (docs/safety.md), in lockstep: a ramp through test.driver reaches the
+// saturation level at t = 0.5 s; 90 of the 100 steps of the window are saturated at 0.589 s.
+TEST(Executor, SaturationGuardStopsTheRunNamingTheChannelAndTheTime) {
+  fs::path d = temp_dir("guard");
+  const fs::path g = write_graph(d, R"(
+clock: {mode: lockstep, period: 1ms, duration: 2s}
+nodes:
+  src: {plugin: test.source, outputs: {out: /x}}
+  drv:
+    plugin: test.driver
+    inputs: {in: /x}
+    outputs: {out: /v}
+    guards: {saturation: {level: 0.4999, window: 0.1s, fraction: 0.9}}
+)");
+  RunReport r = run(g, d / "rec", 205);
+  EXPECT_EQ(r.exit_code, kExitError);
+  EXPECT_NE(r.message.find("guard saturation of driver 'drv': channel 0 at |applied| >= 0.4999 for 0.09 s of the last "
+                           "0.1 s (90 %, limit 90 %); last value 0.589"),
+            std::string::npos)
+      << r.message;
+  expect_safe_final_row(d / "rec" / "v.csv", 0.589);
+}

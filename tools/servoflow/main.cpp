@@ -28,15 +28,22 @@ void add_graph_options(CLI::App* cmd, servoflow::GraphOptions& o) {
 
 void print_report(const servoflow::RunReport& r, bool realtime) {
   double rtf = r.wall_s > 0 ? r.simulated_s / r.wall_s : 0;
-  std::fprintf(stderr, "run: %s; %.3f s simulated in %.3f s wall (%.1fx real time)\n", r.message.c_str(), r.simulated_s,
-               r.wall_s, rtf);
+  long long skipped = 0;
+  for (const auto& g : r.groups) skipped += g.skipped;
+  char longest[64];
+  std::snprintf(longest, sizeof longest, "%.1f ms", r.longest_gap_ms);
+  const std::string skips = skipped > 0 ? "; " + std::to_string(skipped) + " ticks skipped (the loop fell behind; longest " +
+                                              "stall " + longest + ")"
+                                        : "";
+  std::fprintf(stderr, "run: %s; %.3f s simulated in %.3f s wall (%.1fx real time)%s\n", r.message.c_str(), r.simulated_s,
+               r.wall_s, rtf, skips.c_str());
   if (!realtime) return;
-  std::fprintf(stderr, "  %10s %10s %9s %12s %12s %12s\n", "group", "ticks", "overruns", "jitter mean", "jitter p99",
-               "jitter max");
+  std::fprintf(stderr, "  %10s %10s %9s %12s %12s %12s %9s\n", "group", "ticks", "overruns", "jitter mean", "jitter p99",
+               "jitter max", "skipped");
   for (const auto& g : r.groups)
-    std::fprintf(stderr, "  %7.0f Hz %10lld %9lld %9.1f us %9.1f us %9.1f us\n", g.rate_hz,
+    std::fprintf(stderr, "  %7.0f Hz %10lld %9lld %9.1f us %9.1f us %9.1f us %9lld\n", g.rate_hz,
                  static_cast<long long>(g.ticks), static_cast<long long>(g.overruns), g.jitter_mean_us,
-                 g.jitter_p99_us, g.jitter_max_us);
+                 g.jitter_p99_us, g.jitter_max_us, static_cast<long long>(g.skipped));
 }
 
 }  // namespace

@@ -42,6 +42,7 @@ struct GroupStats {
   double rate_hz = 0;
   std::int64_t ticks = 0;
   std::int64_t overruns = 0;            // realtime: a tick finished after the group's next deadline
+  std::int64_t skipped = 0;             // realtime: ticks not run because the loop was a whole tick late
   double jitter_mean_us = 0, jitter_p99_us = 0, jitter_max_us = 0;  // start lateness
 };
 
@@ -50,6 +51,7 @@ struct RunReport {
   std::string message;                  // why it stopped
   double simulated_s = 0;
   double wall_s = 0;
+  double longest_gap_ms = 0;            // realtime: the longest wall time between two executed instants
   std::vector<GroupStats> groups;
 };
 
