@@ -34,6 +34,8 @@ variants:
         plugin: driver.serial_board
         params: {device: "${board.device}", baud: "${board.baud}", channels: 6, min: -0.3, max: 0.3,
                  watchdog_timeout: 50ms}
+        guards:  # docs/safety.md: a jogged motor that does not turn stops the jog
+          stall: {measured: /jog/estimate, min_command: 0.2, min_motion: 0.02, for: 0.5s}
       estimator:
         plugin: estimator.serial_board
         params: {device: "${board.device}", baud: "${board.baud}", channels: 6, counts_per_rev: 2400, velocity_filter_hz: 50,

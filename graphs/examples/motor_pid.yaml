@@ -65,6 +65,12 @@ variants:
         params: {device: "${board.device}", baud: "${board.baud}", channels: 1, min: -1.0, max: 1.0,
                  watchdog_timeout: 50ms, feedback_timeout: 100ms}
         outputs: {applied: /motor/duty}
+        # docs/safety.md. Stale commands (default max_age: 5 periods of the pid, at least 20 ms)
+        # stop the run with the driver at zero; these guards stop it on a loop that cannot follow.
+        guards:
+          saturation: {level: 0.98, window: 1s, fraction: 0.5}
+          stall: {measured: /motor/estimate, min_command: 0.2, min_motion: 0.02, for: 0.3s}
+          following_error: {reference: /motor/reference, measured: /motor/estimate, max: 0.3, for: 0.2s}
       plant: null
       estimator:
         plugin: estimator.serial_board

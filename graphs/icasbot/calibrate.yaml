@@ -106,6 +106,9 @@ variants:
         plugin: driver.serial_board
         params: {device: "${board.device}", baud: "${board.baud}", channels: 6, min: -0.45, max: 0.45,
                  watchdog_timeout: 50ms}
+        # docs/safety.md: open loop, so no following error; the low duties are below breakaway.
+        guards:
+          stall: {measured: /calibration/drum_state, min_command: 0.3, min_motion: 0.05, for: 1.0s}
       estimator:
         plugin: estimator.serial_board
         params: {device: "${board.device}", baud: "${board.baud}", channels: 6, counts_per_rev: 2400, velocity_filter_hz: 20.0,

@@ -214,6 +214,11 @@ variants:
         plugin: driver.serial_board
         params: {device: "${board.device}", baud: "${board.baud}", channels: 6, min: -1.0, max: 1.0,
                  watchdog_timeout: 50ms, feedback_timeout: 100ms}
+        # docs/safety.md: the path needs at most 18 % duty and 0.13 rad of drum error in simulation.
+        guards:
+          saturation: {level: 0.98, window: 1s, fraction: 0.5}
+          stall: {measured: /icasbot/drum_state, min_command: 0.3, min_motion: 0.05, for: 0.5s}
+          following_error: {reference: /icasbot/drum_reference, measured: /icasbot/drum_state, max: 0.5, for: 0.3s}
       plant: null
       sensor_board:
         plugin: estimator.serial_board

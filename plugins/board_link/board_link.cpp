@@ -90,13 +90,59 @@ ConfigMsg BoardLink::merged_config() const {
 
 void BoardLink::activate(double connect_timeout_s) {
   if (active_++ > 0) return;
+  warnings_.clear();
+  consumed_us_ = 0;
   try {
     client_.open();
     client_.configure(merged_config(), connect_timeout_s);
+    check_ack();
   } catch (...) {
     active_ = 0;
     client_.close();
     throw;
+  }
+}
+
+// The board's own account of itself against what the graph assumes, before anything moves.
+void BoardLink::check_ack() {
+  const ConfigAckMsg& a = client_.ack();
+  const std::string refused = "; refused before any COMMAND was sent";
+  const std::string who_drives = driver_.node.empty() ? "estimator '" + estimator_.node + "'" : "driver '" + driver_.node + "'";
+  const int graph_channels = driver_.node.empty() ? estimator_.channels : driver_.channels;
+  const int expected = driver_.board_channels > 0 ? driver_.board_channels : graph_channels;
+  if (!driver_.node.empty() && a.board_channels != expected)
+    throw std::runtime_error("board " + device() + " has " + std::to_string(a.board_channels) + " channels, " + who_drives +
+                             (driver_.board_channels > 0 ? " expects a board with " + std::to_string(expected)
+                                                         : " drives " + std::to_string(graph_channels)) +
+                             " (set the driver's board_channels to use the first channels of a larger board)" + refused);
+  if (!estimator_.node.empty() && estimator_.counts_per_rev > 0) {
+    if (a.version < 2) {
+      warnings_.push_back("board " + device() + " speaks protocol " + std::to_string(a.version) +
+                          ": it does not report its encoder resolution, so counts_per_rev " +
+                          std::to_string(estimator_.counts_per_rev) + " of estimator '" + estimator_.node +
+                          "' is not checked");
+    } else {
+      for (int i = 0; i < estimator_.channels && i < a.board_channels; ++i) {
+        const std::uint32_t board = a.counts_per_rev[static_cast<std::size_t>(i)];
+        if (board == 0 || board == static_cast<std::uint32_t>(estimator_.counts_per_rev)) continue;
+        char ratio[32];
+        std::snprintf(ratio, sizeof ratio, "%.3g", static_cast<double>(estimator_.counts_per_rev) / board);
+        throw std::runtime_error("board " + device() + " channel " + std::to_string(i) + " counts " + std::to_string(board) +
+                                 " per revolution, estimator '" + estimator_.node + "' assumes counts_per_rev " +
+                                 std::to_string(estimator_.counts_per_rev) + " (every angle would be off by a factor " +
+                                 ratio + ")" + refused);
+      }
+    }
+  }
+  if (!driver_.node.empty()) {
+    const long asked = std::lround(driver_.watchdog_s * 1000);
+    if (a.watchdog_ms > asked)
+      throw std::runtime_error("board " + device() + " applied a watchdog of " + std::to_string(a.watchdog_ms) +
+                               " ms, longer than the " + std::to_string(asked) + " ms driver '" + driver_.node +
+                               "' asked for (a board may only shorten it)" + refused);
+    if (a.watchdog_ms < asked)
+      warnings_.push_back("board " + device() + " shortened the watchdog from " + std::to_string(asked) + " ms to " +
+                          std::to_string(a.watchdog_ms) + " ms: a host tick later than that stops the motors");
   }
 }
 
@@ -117,9 +163,10 @@ void describe_last_received(BoardClient& c, std::int64_t now_ns, char* out, std:
   const FeedbackMsg& f = c.feedback();
   std::snprintf(out, size,
                 "last FEEDBACK (#%llu, counter %u) at board time %.6f s, command seq %u of %u sent, status 0x%04x, "
-                "%.3f s ago; rx %llu frames, %llu CRC errors, %llu discarded bytes",
+                "sampled %.3f s ago by the board's clock, read %.3f s ago; rx %llu frames, %llu CRC errors, %llu "
+                "discarded bytes",
                 static_cast<unsigned long long>(c.stats().feedback), f.counter, f.time_us * 1e-6, f.last_command_seq,
-                c.last_command_seq(), f.status, (now_ns - c.feedback_ns()) * 1e-9,
+                c.last_command_seq(), f.status, c.feedback_age_ns(now_ns) * 1e-9, (now_ns - c.feedback_ns()) * 1e-9,
                 static_cast<unsigned long long>(c.rx_stats().frames),
                 static_cast<unsigned long long>(c.rx_stats().crc_errors),
                 static_cast<unsigned long long>(c.rx_stats().discarded_bytes));

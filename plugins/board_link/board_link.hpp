@@ -29,12 +29,14 @@ struct EstimatorPart {
   double overload = 0;        // calibrated units, 0 = off
   std::vector<double> load_cell_offset;  // raw counts
   std::vector<double> load_cell_scale;   // calibrated units per count
+  int counts_per_rev = 0;     // what the estimator assumes; checked against the board's (0 = no check)
 };
 
 struct DriverPart {
   std::string node;
   int channels = 1;
   double watchdog_s = 0.05;
+  int board_channels = 0;     // channels the board must report (0 = exactly `channels`)
 };
 
 class BoardLink {
@@ -53,15 +55,29 @@ class BoardLink {
 
   // The CONFIG the claims add up to (defaults for a missing part: 1 kHz feedback, 100 ms watchdog).
   ConfigMsg merged_config() const;
+  // Opens and configures the board, then checks its CONFIG_ACK against the claims before any
+  // COMMAND can be sent: channel count, encoder resolution, a watchdog longer than asked are
+  // refused (std::runtime_error, the port closed); a shorter watchdog or a board that cannot
+  // report its resolution are warnings (take_warnings()).
   void activate(double connect_timeout_s);
   void deactivate();
   bool active() const { return active_ > 0; }
+  // Warnings of the last activation, for the first block that logs them.
+  std::vector<std::string> take_warnings() { return std::move(warnings_); }
+  // The FEEDBACK the estimator last turned into an estimate (board time, µs), so the driver can
+  // judge the age of what its command was computed from; 0 = none yet (or no estimator).
+  void note_consumed(std::uint64_t board_us) { consumed_us_ = board_us; }
+  std::uint64_t consumed_us() const { return consumed_us_; }
+  bool has_estimator() const { return !estimator_.node.empty(); }
 
  private:
   BoardClient client_;
   DriverPart driver_;
   EstimatorPart estimator_;
   int active_ = 0;
+  std::vector<std::string> warnings_;
+  std::uint64_t consumed_us_ = 0;
+  void check_ack();
 };
 
 std::shared_ptr<BoardLink> acquire_board_link(const std::string& device, int baud);

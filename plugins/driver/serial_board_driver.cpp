@@ -30,6 +30,7 @@ void SerialBoardDriver::declare_params(ParamSchema& s) {
   s.add("watchdog_timeout", &watchdog_timeout_, "the board zeroes every output after this long without a command", "s");
   s.add("feedback_timeout", &feedback_timeout_, "fault when no FEEDBACK arrived for this long", "s");
   s.add("connect_timeout", &connect_timeout_, "activation fails when the board has not answered the CONFIG by then", "s");
+  s.add("board_channels", &board_channels_, "channels the board must report (0 = exactly `channels`); refused otherwise");
 }
 
 void SerialBoardDriver::configure(ConfigureContext& ctx) {
@@ -44,6 +45,11 @@ void SerialBoardDriver::configure(ConfigureContext& ctx) {
   if (!(feedback_timeout_ > 0.0)) throw ConfigError("feedback_timeout must be > 0");
   if (!(connect_timeout_ > 0.0)) throw ConfigError("connect_timeout must be > 0");
   if (device_.empty()) throw ConfigError("device must name the board's serial device");
+  if (!ctx.realtime())
+    throw ConfigError("a board graph needs clock.mode realtime (--mode realtime): in lockstep the graph runs as fast as "
+                      "the CPU allows, faster than a motor can follow; nothing was sent");
+  if (board_channels_ != 0 && board_channels_ < channels_)
+    throw ConfigError("board_channels " + std::to_string(board_channels_) + " is fewer than channels " + std::to_string(channels_));
   if (!board::SerialPort::baud_supported(baud_)) {
     std::string valid;
     for (int b : board::SerialPort::supported_bauds()) valid += (valid.empty() ? "" : ", ") + std::to_string(b);
@@ -54,7 +60,7 @@ void SerialBoardDriver::configure(ConfigureContext& ctx) {
   if (link_) link_->clear_driver(node_);
   try {
     link_ = board::acquire_board_link(device_, baud_);
-    link_->set_driver(board::DriverPart{node_, channels_, watchdog_timeout_});
+    link_->set_driver(board::DriverPart{node_, channels_, watchdog_timeout_, board_channels_});
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }
@@ -68,6 +74,9 @@ void SerialBoardDriver::activate() {
   activated_ns_ = board::BoardClient::monotonic_ns();
   duty_.fill(0);
   applied_.value().value.setZero();
+  trips_seen_ = link_->client().stats().watchdog_trips;
+  if (log_)
+    for (const auto& w : link_->take_warnings()) log_->warn(w);
   const auto& ack = link_->client().ack();
   if (log_)
     log_->info("board " + device_ + " at " + std::to_string(baud_) + " baud: " + std::to_string(channels_) + " of " +
@@ -94,10 +103,24 @@ Status SerialBoardDriver::fail(const char* format, ...) {
   return Status::fault(fault_.data());
 }
 
+// A watchdog trip mid-run means the host was late by the whole timeout: worth a warning when it
+// happens (rare: the only allocation on this path).
+void SerialBoardDriver::note_trips(std::int64_t now) {
+  board::BoardClient& c = link_->client();
+  if (c.stats().watchdog_trips == trips_seen_) return;
+  trips_seen_ = c.stats().watchdog_trips;
+  if (log_)
+    log_->warn("board " + device_ + ": the board's watchdog tripped (no COMMAND within " +
+               std::to_string(c.ack().watchdog_ms) + " ms): it zeroed every output; FEEDBACK at board time " +
+               std::to_string(c.feedback().time_us * 1e-6) + " s, " + std::to_string(c.feedback_age_ns(now) * 1e-6) +
+               " ms ago; trip " + std::to_string(trips_seen_) + " of this run");
+}
+
 Status SerialBoardDriver::step(const StepContext& ctx) {
   board::BoardClient& c = link_->client();
   const std::int64_t now = board::BoardClient::monotonic_ns();
   c.poll(now);
+  note_trips(now);
   // Realtime ticks never run early, so an executor clock ahead of the wall clock means lockstep
   // (simulated time, as fast as possible): a real motor cannot follow that.
   if (ctx.t - (now - activated_ns_) * 1e-9 > 0.02)
@@ -109,10 +132,14 @@ Status SerialBoardDriver::step(const StepContext& ctx) {
     board::describe_last_received(c, now, last, sizeof last);
     return fail("board %s disconnected (%s); %s", device_.c_str(), c.io_error(), last);
   }
-  const std::int64_t since = c.has_feedback() && c.feedback_ns() > activated_ns_ ? c.feedback_ns() : activated_ns_;
-  if ((now - since) * 1e-9 > feedback_timeout_) {
+  // The age of what this command is computed from, by the board's clock: the FEEDBACK the
+  // estimator last used (else the latest). A backlog drained after the host was stopped is old.
+  const std::uint64_t basis = link_->consumed_us() ? link_->consumed_us() : c.feedback().time_us;
+  const std::int64_t age = c.has_feedback() ? c.age_ns(basis, now) : now - activated_ns_;
+  if (age * 1e-9 > feedback_timeout_) {
     board::describe_last_received(c, now, last, sizeof last);
-    return fail("board %s: no FEEDBACK for %.0f ms (feedback_timeout %.0f ms); %s", device_.c_str(), (now - since) * 1e-6,
+    return fail("board %s: no FEEDBACK for %.0f ms (%s; feedback_timeout %.0f ms); %s", device_.c_str(), age * 1e-6,
+                c.has_feedback() ? "the one this command would use, by the board's clock" : "since activation",
                 feedback_timeout_ * 1e3, last);
   }
   ActuatorCommand& out = applied_.value();
@@ -137,7 +164,13 @@ Status SerialBoardDriver::step(const StepContext& ctx) {
   return Status::ok();
 }
 
-void SerialBoardDriver::safe_state() { send_zero(); }
+void SerialBoardDriver::safe_state() {
+  send_zero();
+  if (!link_ || !active_) return;
+  const std::int64_t now = board::BoardClient::monotonic_ns();
+  link_->client().poll(now);  // held safe for a while: keep draining the line, and notice trips
+  note_trips(now);
+}
 
 void SerialBoardDriver::deactivate() {
   if (!active_) return;

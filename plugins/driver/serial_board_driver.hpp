@@ -36,6 +36,7 @@ class SerialBoardDriver : public Block {
  private:
   Status fail(const char* format, ...) __attribute__((format(printf, 2, 3)));
   void send_zero();
+  void note_trips(std::int64_t now);
 
   std::string device_ = "/dev/ttyUSB0";
   int baud_ = 1000000;
@@ -45,12 +46,14 @@ class SerialBoardDriver : public Block {
   double watchdog_timeout_ = 0.05;
   double feedback_timeout_ = 0.1;
   double connect_timeout_ = 1.0;
+  int board_channels_ = 0;
 
   std::string node_;
   Logger* log_ = nullptr;
   std::shared_ptr<board::BoardLink> link_;
   bool active_ = false;
   std::int64_t activated_ns_ = 0;
+  std::uint64_t trips_seen_ = 0;
   std::array<std::int16_t, board::kMaxBoardChannels> duty_{};
   std::array<char, 512> fault_{};
   Input<ActuatorCommand> command_;

@@ -45,6 +45,8 @@ void SerialBoardEstimator::configure(ConfigureContext& ctx) {
   if (!(overload_ >= 0 && std::isfinite(overload_))) throw ConfigError("overload must be >= 0 (0 = off)");
   if (!(feedback_timeout_ > 0) || !(connect_timeout_ > 0)) throw ConfigError("timeouts must be > 0");
   if (device_.empty()) throw ConfigError("device must name the board's serial device");
+  if (!ctx.realtime())
+    throw ConfigError("a board graph needs clock.mode realtime (--mode realtime): the board's clock is the wall clock");
   if (!board::SerialPort::baud_supported(baud_)) throw ConfigError("baud " + std::to_string(baud_) + " is not supported");
   const std::size_t frame = board::feedback_payload_size(channels_, load_cells_) + board::kFrameOverhead;
   const double load = board::line_load(feedback_rate_, frame, baud_);
@@ -73,7 +75,7 @@ void SerialBoardEstimator::configure(ConfigureContext& ctx) {
   try {
     link_ = board::acquire_board_link(device_, baud_);
     link_->set_estimator(
-        board::EstimatorPart{node_, channels_, load_cells_, feedback_rate_, overload_, lc_offset_, lc_scale_});
+        board::EstimatorPart{node_, channels_, load_cells_, feedback_rate_, overload_, lc_offset_, lc_scale_, cpr_});
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }
@@ -84,6 +86,7 @@ void SerialBoardEstimator::configure(ConfigureContext& ctx) {
 void SerialBoardEstimator::take(const board::FeedbackMsg& f, bool first) {
   const double dt = first ? 0.0 : static_cast<double>(f.time_us - last_time_us_) * 1e-6;
   last_time_us_ = f.time_us;
+  link_->note_consumed(f.time_us);
   SensorFrame& s = sensors_.value();
   JointState& out = estimate_.value();
   for (int i = 0; i < channels_; ++i) {
@@ -112,6 +115,8 @@ void SerialBoardEstimator::activate() {
   link_->activate(connect_timeout_);
   active_ = true;
   activated_ns_ = board::BoardClient::monotonic_ns();
+  if (log_)
+    for (const auto& w : link_->take_warnings()) log_->warn(w);
   for (auto& e : estimators_) e.reset();
   board::BoardClient& c = link_->client();
   seen_ = c.stats().feedback;
@@ -130,11 +135,12 @@ Status SerialBoardEstimator::step(const StepContext&) {
       std::snprintf(fault_.data(), fault_.size(), "board %s disconnected (%s); %s", device_.c_str(), c.io_error(), last);
       return Status::fault(fault_.data());
     }
-    const std::int64_t since = c.feedback_ns() > activated_ns_ ? c.feedback_ns() : activated_ns_;
-    if ((now - since) * 1e-9 > feedback_timeout_) {
+    // By the board's clock: frames drained from a backlog are as old as they are.
+    const std::int64_t age = c.has_feedback() ? c.feedback_age_ns(now) : now - activated_ns_;
+    if (age * 1e-9 > feedback_timeout_) {
       board::describe_last_received(c, now, last, sizeof last);
       std::snprintf(fault_.data(), fault_.size(), "board %s: no FEEDBACK for %.0f ms (feedback_timeout %.0f ms); %s",
-                    device_.c_str(), (now - since) * 1e-6, feedback_timeout_ * 1e3, last);
+                    device_.c_str(), age * 1e-6, feedback_timeout_ * 1e3, last);
       return Status::fault(fault_.data());
     }
   }

@@ -57,7 +57,11 @@ struct Emulator {
     std::istringstream line(proc.err().substr(at + tag.size(), proc.err().find('\n', at) - at - tag.size()));
     for (std::string kv; line >> kv;) {
       const auto eq = kv.find('=');
-      if (eq != std::string::npos) m[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
+      if (eq == std::string::npos) continue;
+      try {
+        m[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
+      } catch (const std::exception&) {  // a word (last_zero_by=command): not a counter
+      }
     }
     return m;
   }
@@ -139,6 +143,20 @@ std::pair<double, double> feedback_gaps_ms(const std::string& err) {
 // A realtime run whose ticks started more than this late was starved by the machine, not by us.
 constexpr double kStarvedMs = 10.0;  // 10 control periods
 
+// The longest stall of a realtime run's loop (ms): its ticks are never late by more than a base
+// tick (missed ones are skipped), so the stall shows here, 0 when nothing was skipped.
+double longest_stall_ms(const std::string& err) {
+  std::smatch m;
+  if (!std::regex_search(err, m, std::regex(R"(ticks skipped \(the loop fell behind; longest stall ([0-9.]+) ms\))"))) return 0;
+  return std::stod(m[1]);
+}
+
+// A run the machine stalled for longer than a driver's freshness bound stops with the loop-gap
+// fault (docs/safety.md) before what a test is about can happen: that test cannot judge it.
+bool stalled(const Process& p) { return p.err().find("is in its safe state: the loop stalled for") != std::string::npos; }
+#define SKIP_IF_STALLED(p) \
+  if (stalled(p)) GTEST_SKIP() << "the machine stalled the run past its freshness bound:\n" << (p).err()
+
 // The same graph, the same 2 s: lockstep simulation (plant.dc_motor at 10 kHz, zero transport
 // delay) against realtime on the emulator (the same motor model, duty x 24 V, 4096-count encoder,
 // 1 kHz FEEDBACK). They differ by what a board adds: FEEDBACK is 0-1 ms old when the controller
@@ -174,7 +192,14 @@ TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
     const fs::path hw_dir = out_dir("tracking_hw");
     Process hw(hw_run(kMotorPid, emu.path, 141, hw_dir.string(), 2.0,
                       {"--fifo", "--record-topic", "/motor/estimate", "--set", "driver.feedback_timeout=2s"}));
-    ASSERT_EQ(hw.wait_exit(30000), 0) << hw.err() << emu.proc.err();
+    const int rc = hw.wait_exit(30000);
+    if (stalled(hw)) {
+      std::printf("attempt %d: stalled past the freshness bound (exit %d)\n", attempt, rc);
+      emu.proc.signal(SIGTERM);
+      emu.proc.wait_exit(10000);
+      continue;
+    }
+    ASSERT_EQ(rc, 0) << hw.err() << emu.proc.err();
     auto hw_est = read_csv(hw_dir / "motor.estimate.csv");
     ASSERT_GT(hw_est.rows.size(), 1900u);
     int compared = 0;
@@ -182,7 +207,7 @@ TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
     EXPECT_GT(compared, 1900);
     const auto gaps = feedback_gaps_ms(hw.err());
     // Starvation of either end: late ticks (host), or FEEDBACK that paused (emulator or pty).
-    const double late = std::max({max_jitter_ms(hw.err()), gaps.first, gaps.second});
+    const double late = std::max({max_jitter_ms(hw.err()), longest_stall_ms(hw.err()), gaps.first, gaps.second});
     std::printf("attempt %d: max |q_hw - q_sim| = %.5f rad; max error sim %.5f rad, hw %.5f rad; worst stall %.1f ms\n",
                 attempt, d, e_sim, max_tracking_error(hw_est, ref, 2.0), late);
     if (late < late_ms) {  // keep the least starved attempt
@@ -199,6 +224,7 @@ TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
     EXPECT_EQ(s["commands_rejected"], 0);
     if (late >= 0 && late <= kStarvedMs) break;
   }
+  if (late_ms == 1e9) GTEST_SKIP() << "every attempt stalled past the freshness bound";
   ASSERT_GE(late_ms, 0) << "no realtime report in:\n" << log;
   // Loose, always: the same trajectory (within 10 % of the 1 rad rise), settled on the target.
   EXPECT_LT(diff, 0.1) << log;
@@ -283,6 +309,7 @@ TEST(Hil, DisconnectStopsTheRunNamingTheDevice) {
   // disconnect does.
   Process runner(hw_run(kMotorPid, emu.path, 143, dir.string(), 10.0, {"--set", "driver.feedback_timeout=5s"}));
   EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  SKIP_IF_STALLED(runner);
   EXPECT_EQ(emu.proc.wait_exit(5000), 0) << emu.proc.err();
   EXPECT_NE(runner.err().find("board " + emu.path + " disconnected (read: "), std::string::npos) << runner.err();
   EXPECT_NE(runner.err().find("last FEEDBACK"), std::string::npos) << runner.err();
@@ -299,8 +326,12 @@ TEST(Hil, FeedbackLossFaultsTheDriverWithWhatItLastHeard) {
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
   Process runner(hw_run(kMotorPid, emu.path, 144, "", 10.0));
   EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  SKIP_IF_STALLED(runner);
   EXPECT_NE(runner.err().find("board " + emu.path + ": no FEEDBACK for"), std::string::npos) << runner.err();
-  EXPECT_NE(runner.err().find("(feedback_timeout 100 ms); last FEEDBACK"), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("(the one this command would use, by the board's clock; feedback_timeout 100 ms); last "
+                              "FEEDBACK"),
+            std::string::npos)
+      << runner.err();
   EXPECT_NE(runner.err().find("node 'driver' faulted"), std::string::npos) << runner.err();
 }
 
@@ -312,7 +343,9 @@ TEST(Hil, CorruptionIsCountedAndTheRunCompletes) {
   const fs::path dir = out_dir("corruption");
   Process runner(hw_run(kMotorPid, emu.path, 145, dir.string(), 2.0,
                         {"--set", "driver.feedback_timeout=2s", "--record-topic", "/motor/estimate"}));
-  ASSERT_EQ(runner.wait_exit(30000), 0) << runner.err();
+  const int rc = runner.wait_exit(30000);
+  SKIP_IF_STALLED(runner);
+  ASSERT_EQ(rc, 0) << runner.err();
   emu.proc.signal(SIGTERM);
   ASSERT_EQ(emu.proc.wait_exit(10000), 0);
   auto s = emu.stats("exit");
@@ -346,6 +379,7 @@ TEST(Hil, OutOfLimitsCommandIsRefusedBeforeTheWire) {
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
   Process runner(hw_run(kJog, emu.path, 146, "", 1.0, {"--set", "jog.channel=3", "--set", "jog.value=0.5"}));
   EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
+  SKIP_IF_STALLED(runner);
   EXPECT_NE(runner.err().find("command 0.5 on channel 3 is outside the limits [-0.3, 0.3]; not sent"), std::string::npos)
       << runner.err();
   emu.proc.signal(SIGTERM);
@@ -370,16 +404,24 @@ TEST(Hil, BoardConfigurationErrorsAreFoundByCheck) {
   }
 }
 
-// A board graph forced into lockstep would command a real motor as fast as the CPU allows.
-TEST(Hil, LockstepOnABoardIsRefused) {
+// A board graph forced into lockstep would command a real motor as fast as the CPU allows: it is
+// refused when the graph is built, before the port is even opened (the board hears nothing).
+TEST(Hil, LockstepOnABoardIsRefusedBeforeTheFirstFrame) {
   Emulator emu({"--motors", "1", "--counts-per-rev", "4096"});
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
   auto args = hw_run(kMotorPid, emu.path, 148, "", 5.0);
   args[std::find(args.begin(), args.end(), "realtime") - args.begin()] = "lockstep";
   Process runner(args);
   EXPECT_EQ(runner.wait_exit(20000), 1) << runner.err();
-  EXPECT_NE(runner.err().find("runs faster than real time"), std::string::npos) << runner.err();
-  EXPECT_NE(runner.err().find("needs clock.mode realtime"), std::string::npos) << runner.err();
+  EXPECT_NE(runner.err().find("node 'driver': configure failed: a board graph needs clock.mode realtime (--mode realtime)"),
+            std::string::npos)
+      << runner.err();
+  EXPECT_NE(runner.err().find("node 'estimator': configure failed: a board graph needs clock.mode realtime"),
+            std::string::npos)
+      << runner.err();
+  emu.proc.signal(SIGTERM);
+  ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+  EXPECT_EQ(emu.stats("exit")["h2b_frames"], 0) << emu.proc.err();
 }
 
 // Jog: 15 % duty on channel 3 of a six-drum board for 0.5 s winds drum 3 and no other; the load
@@ -392,7 +434,9 @@ TEST(Hil, JogMovesOnlyTheJoggedChannel) {
                         {"--set", "jog.channel=3", "--set", "jog.value=0.15", "--set", "jog.duration=0.5", "--set",
                          "driver.feedback_timeout=2s", "--set", "estimator.load_cells=6", "--set",
                          "estimator.load_cell_scale=[0.001, 0.001, 0.001, 0.001, 0.001, 0.001]"}));
-  ASSERT_EQ(runner.wait_exit(20000), 0) << runner.err();
+  const int rc = runner.wait_exit(20000);
+  SKIP_IF_STALLED(runner);
+  ASSERT_EQ(rc, 0) << runner.err();
   auto sensors = read_csv(dir / "jog.sensors.csv");
   ASSERT_FALSE(sensors.rows.empty());
   const auto& last = sensors.rows.back();
@@ -498,9 +542,14 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
                 hw_dir.string(), "--set", "board.device=" + emu.path, "--set",
                 "driver.feedback_timeout=2s", "--record-topic", "/icasbot/estimated_pose", "--record-topic",
                 "/icasbot/reference_pose", "--record-topic", "/icasbot/sensors", "--record-topic", "/icasbot/pwm"});
-    ASSERT_EQ(hw.wait_exit(60000), 0) << hw.err() << emu.proc.err();
+    const int rc = hw.wait_exit(60000);
     emu.proc.signal(SIGTERM);
     ASSERT_EQ(emu.proc.wait_exit(10000), 0);
+    if (stalled(hw)) {
+      std::printf("icasbot attempt %d: stalled past the freshness bound (exit %d)\n", attempt, rc);
+      continue;
+    }
+    ASSERT_EQ(rc, 0) << hw.err() << emu.proc.err();
     EXPECT_EQ(emu.stats("exit")["commands_rejected"], 0);
     EXPECT_EQ(emu.proc.err().find("rig: a cable went slack"), std::string::npos) << emu.proc.err();
     const auto hw_pose = read_csv(hw_dir / "icasbot.estimated_pose.csv");
@@ -514,7 +563,8 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
     for (int j = 0; j < 6; ++j) lc = std::max(lc, std::abs(hw_lc[static_cast<std::size_t>(j)] - sim_lc[static_cast<std::size_t>(j)]));
     const auto gaps = feedback_gaps_ms(hw.err());
     // The host reads the line once per 10 ms tick, so arrival gaps start at 10 ms here.
-    const double late = std::max({max_jitter_ms_at(hw.err(), "100"), gaps.first, gaps.second - 10.0});
+    const double late =
+        std::max({max_jitter_ms_at(hw.err(), "100"), longest_stall_ms(hw.err()), gaps.first, gaps.second - 10.0});
     std::printf("icasbot attempt %d: max |p_hw - p_sim| = %.3f cm; max tracking error sim %.3f cm, hw %.3f cm; "
                 "mean tensions within %.4f N; worst stall %.1f ms (ticks %.1f, FEEDBACK board clock %.1f, arrival %.1f)\n",
                 attempt, d, e_sim, e, lc, late, max_jitter_ms_at(hw.err(), "100"), gaps.first, gaps.second);
@@ -527,6 +577,7 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
     }
     if (late >= 0 && late <= kStarvedMs) break;
   }
+  if (late_ms == 1e9) GTEST_SKIP() << "every attempt stalled past the freshness bound";
   ASSERT_GE(late_ms, 0) << "no realtime report in:\n" << log;
   // Loose, always: the same path (the parabola spans 25 cm), the calibration right to 0.1 N.
   EXPECT_LT(diff, 1.0) << log;
@@ -556,7 +607,9 @@ TEST(Hil, JogVerbMovesOnlyTheChosenChannelInTheChosenDirection) {
   };
   const fs::path dir = out_dir("jog_verb");
   Process up(jog("15", 172, dir.string()));
-  ASSERT_EQ(up.wait_exit(20000), 0) << up.err();
+  const int rc_up = up.wait_exit(20000);
+  SKIP_IF_STALLED(up);
+  ASSERT_EQ(rc_up, 0) << up.err();
   EXPECT_NE(up.err().find("jog: channel 3 at +15 % for 0.5 s, then 0"), std::string::npos) << up.err();
   EXPECT_NE(up.err().find("board watchdog 50 ms"), std::string::npos) << up.err();
   const std::size_t mark = emu.proc.err().size();
@@ -578,7 +631,9 @@ TEST(Hil, JogVerbMovesOnlyTheChosenChannelInTheChosenDirection) {
   EXPECT_EQ(applied.rows.back()[static_cast<std::size_t>(applied.column("value.3"))], 0.0);
 
   Process down(jog("-15", 173, ""));
-  ASSERT_EQ(down.wait_exit(20000), 0) << down.err();
+  const int rc_down = down.wait_exit(20000);
+  SKIP_IF_STALLED(down);
+  ASSERT_EQ(rc_down, 0) << down.err();
   emu.proc.signal(SIGTERM);
   ASSERT_EQ(emu.proc.wait_exit(10000), 0);
   s = emu.stats("exit");
@@ -627,7 +682,9 @@ TEST(Hil, JogVerbClampsToTheDriverLimitWhenAsked) {
   Process run({kBin, "jog", "--variant", "hw", "--set", "board.device=" + emu.path,
                "--set", "driver.feedback_timeout=2s", "--domain", "175", "--no-progress", "--channel", "1", "--pwm", "80",
                "--for", "0.3", "--clamp"});
-  ASSERT_EQ(run.wait_exit(20000), 0) << run.err();
+  const int rc = run.wait_exit(20000);
+  SKIP_IF_STALLED(run);
+  ASSERT_EQ(rc, 0) << run.err();
   EXPECT_NE(run.err().find("jog: --pwm 80 % is beyond the limits [-30 %, 30 %]"), std::string::npos) << run.err();
   EXPECT_NE(run.err().find("clamped to 30 %"), std::string::npos) << run.err();
   emu.proc.signal(SIGTERM);

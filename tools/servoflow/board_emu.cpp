@@ -31,6 +31,7 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "board/board_firmware.hpp"
@@ -110,6 +111,7 @@ class Rig {
   virtual std::int64_t encoder(int i) const = 0;  // counts
   virtual double load(int j) const = 0;           // what load cell j measures (N or N m)
   virtual const char* warning() { return nullptr; }  // a new modelling problem to log, once
+  virtual void jam(int /*channel*/) {}               // block a shaft from now on (--jam)
 };
 
 // Independent actuators (--model dc_motor | drum), one per output, each with an encoder and
@@ -125,9 +127,13 @@ class ChannelRig : public Rig {
     }
   }
   void advance(const std::int16_t* wire_duty, double dt) override {
-    for (std::size_t i = 0; i < channels_.size(); ++i) channels_[i]->advance(board::duty_from_wire(wire_duty[i]), dt);
+    for (std::size_t i = 0; i < channels_.size(); ++i)
+      if (!jammed_[i]) channels_[i]->advance(board::duty_from_wire(wire_duty[i]), dt);  // a jammed shaft stays put
   }
   std::int64_t encoder(int i) const override { return encoder_.quantise(channels_[static_cast<std::size_t>(i)]->angle()); }
+  void jam(int channel) override {
+    if (channel >= 0 && static_cast<std::size_t>(channel) < jammed_.size()) jammed_[static_cast<std::size_t>(channel)] = true;
+  }
   double load(int j) const override {
     return static_cast<std::size_t>(j) < channels_.size() ? channels_[static_cast<std::size_t>(j)]->load() : 0.0;
   }
@@ -135,6 +141,7 @@ class ChannelRig : public Rig {
  private:
   estimation::Encoder encoder_;
   std::vector<std::unique_ptr<Channel>> channels_;
+  std::vector<bool> jammed_ = std::vector<bool>(16, false);
 };
 
 // The six-cable ICaSbot (--model icasbot): plants::CableRobotPlant, the model plant.cable_robot
@@ -223,10 +230,12 @@ struct Pending {
 
 class Emulator {
  public:
-  explicit Emulator(const BoardEmuOptions& o) : o_(o), rng_(o.seed), fw_(capabilities(o)) {
+  explicit Emulator(const BoardEmuOptions& o) : Emulator(o, o.model == "icasbot" ? read_icasbot(o) : IcasbotConfig{}) {}
+  Emulator(const BoardEmuOptions& o, IcasbotConfig c)
+      : o_(o), rng_(o.seed),
+        fw_(capabilities(o, o.model == "icasbot" ? c.plant.encoder_counts_per_rev : o.counts_per_rev)) {
     const int cells = fw_.capabilities().load_cells;
     if (o.model == "icasbot") {
-      IcasbotConfig c = read_icasbot(o);
       rig_ = std::make_unique<IcasbotRig>(c.plant, c.start);
       lc_offset_ = c.lc_offset;
       lc_scale_ = c.lc_scale;
@@ -262,9 +271,16 @@ class Emulator {
     start_ns_ = mono_ns();
     const std::uint64_t stall_at = o_.stall_after >= 0 ? static_cast<std::uint64_t>(o_.stall_after * 1e6) : UINT64_MAX;
     const std::uint64_t gone_at = o_.disconnect_after >= 0 ? static_cast<std::uint64_t>(o_.disconnect_after * 1e6) : UINT64_MAX;
-    bool stall_logged = false;
+    bool stall_logged = false, jammed = o_.jam.empty();
+    const std::uint64_t jam_at = static_cast<std::uint64_t>(std::max(0.0, o_.jam_after) * 1e6);
     while (!g_stop) {
       std::uint64_t now = now_us();
+      if (!jammed && now >= jam_at) {
+        advance_to(jam_at);
+        for (int ch : o_.jam) rig_->jam(ch);
+        jammed = true;
+        log("board-emu: t=%.6f s: jammed channel(s) %s (--jam): their shafts no longer move", now * 1e-6, jam_list().c_str());
+      }
       if (now >= gone_at) {
         log("board-emu: t=%.6f s: disconnecting (--disconnect-after %g s)", now * 1e-6, o_.disconnect_after);
         break;
@@ -283,7 +299,9 @@ class Emulator {
         deliver_due(now);
         advance_to(now);
         fw_.update(now);
+        track_outputs(now, "watchdog");
         if (fw_.feedback_due(now)) fw_.send_feedback(sample(), now);
+        track_outputs(now, "overload");
         collect_output(now);
         events();
       }
@@ -307,14 +325,15 @@ class Emulator {
   }
 
  private:
-  static board::BoardCapabilities capabilities(const BoardEmuOptions& o) {
+  static board::BoardCapabilities capabilities(const BoardEmuOptions& o, int counts_per_rev) {
     board::BoardCapabilities c;
     c.channels = o.motors;
     c.load_cells = o.load_cells < 0 ? o.motors : o.load_cells;
     c.baud = o.baud;
     c.max_watchdog_ms = o.watchdog_ms;
     c.max_feedback_hz = o.feedback_hz;
-    c.firmware_id = 0x00E10001;  // "emulator, protocol 1"
+    c.firmware_id = 0x00E10002;  // "emulator, protocol 2"
+    for (int i = 0; i < o.motors; ++i) c.counts_per_rev[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(counts_per_rev);
     return c;
   }
 
@@ -370,15 +389,43 @@ class Emulator {
       const Pending& p = h2b_.front();
       advance_to(p.due_us);
       fw_.receive(p.bytes, p.size, p.due_us);
+      if (p.size > board::kHeaderSize && p.bytes[4] == static_cast<std::uint8_t>(board::MsgType::command)) ++h2b_commands_;
       for (int i = 0; i < o_.motors; ++i) {
         const int v = fw_.outputs()[static_cast<std::size_t>(i)];
         max_duty_ = std::max(max_duty_, std::abs(v));
         if (std::abs(v) > std::abs(peak_duty_[static_cast<std::size_t>(i)])) peak_duty_[static_cast<std::size_t>(i)] = v;
       }
+      track_outputs(p.due_us, p.bytes[4] == static_cast<std::uint8_t>(board::MsgType::config) ? "config" : "command");
       if (fw_.feedback_due(p.due_us)) fw_.send_feedback(sample(), p.due_us);  // sync mode
       collect_output(now);
       h2b_.pop_front();
     }
+  }
+
+  // How long the board held its last non-zero outputs unchanged before they went to zero, and
+  // what zeroed them: a host that goes safe itself shows a hold of about its freshness bound, a
+  // host that died one of the watchdog timeout.
+  void track_outputs(std::uint64_t now, const char* cause) {
+    const auto& out = fw_.outputs();
+    bool any = false, changed = false;
+    for (int i = 0; i < o_.motors; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      any = any || out[k] != 0;
+      changed = changed || out[k] != last_out_[k];
+    }
+    if (!changed) return;
+    if (!any) {
+      last_hold_us_ = now - last_change_us_;
+      last_zero_by_ = cause;
+    }
+    last_change_us_ = now;
+    last_out_ = out;
+  }
+
+  std::string jam_list() const {
+    std::string s;
+    for (int ch : o_.jam) s += (s.empty() ? "" : ",") + std::to_string(ch);
+    return s;
   }
 
   void advance_to(std::uint64_t t_us) {
@@ -444,11 +491,11 @@ class Emulator {
                  "board-emu: %s: time_s=%.3f h2b_frames=%llu h2b_dropped=%llu h2b_corrupted=%llu rx_frames=%llu "
                  "rx_crc_errors=%llu rx_header_errors=%llu rx_discarded=%llu b2h_frames=%llu b2h_dropped=%llu "
                  "b2h_corrupted=%llu line_overflow=%llu pty_full=%llu watchdog_trips=%u commands_rejected=%u "
-                 "max_duty=%d",
+                 "max_duty=%d h2b_commands=%llu last_hold_ms=%.3f last_zero_by=%s",
                  what, now_us() * 1e-6, ull(h2b_frames_), ull(h2b_dropped_), ull(h2b_corrupted_), ull(r.frames),
                  ull(r.crc_errors), ull(r.header_errors + r.oversize), ull(r.discarded_bytes), ull(b2h_frames_),
                  ull(b2h_dropped_), ull(b2h_corrupted_), ull(line_overflow_), ull(pty_full_), h.watchdog_trips,
-                 h.commands_rejected, max_duty_);
+                 h.commands_rejected, max_duty_, ull(h2b_commands_), last_hold_us_ * 1e-3, last_zero_by_);
     // Per channel: the encoder now and the largest-magnitude duty ever applied, signed (wire units).
     for (int i = 0; i < o_.motors; ++i)
       std::fprintf(stderr, " encoder.%d=%lld peak_duty.%d=%d", i, static_cast<long long>(rig_->encoder(i)), i,
@@ -473,6 +520,10 @@ class Emulator {
   std::uint64_t b2h_frames_ = 0, b2h_dropped_ = 0, b2h_corrupted_ = 0;
   std::uint64_t line_overflow_ = 0, pty_full_ = 0, trips_logged_ = 0;
   int max_duty_ = 0;  // largest |duty| any output was set to (wire units)
+  std::uint64_t h2b_commands_ = 0;  // COMMAND frames that reached the firmware (valid or not)
+  std::array<std::int16_t, board::kMaxBoardChannels> last_out_{};
+  std::uint64_t last_change_us_ = 0, last_hold_us_ = 0;
+  const char* last_zero_by_ = "none";
   std::array<int, board::kMaxBoardChannels> peak_duty_{};  // per output, signed
 };
 
@@ -517,6 +568,10 @@ CLI::App* add_board_emu_command(CLI::App& app, BoardEmuOptions& o) {
   c->add_option("--latency-ms", o.latency_ms, "extra one-way delay, each direction")->check(CLI::Range(0.0, 10000.0));
   c->add_option("--stall-after", o.stall_after, "seconds until the board hangs: no output, input ignored");
   c->add_option("--disconnect-after", o.disconnect_after, "seconds until the board goes away (the pty closes)");
+  c->add_option("--jam", o.jam, "block this channel's shaft (a stalled motor: its encoder stops; repeatable)")
+      ->check(CLI::Range(0, 15));
+  c->add_option("--jam-after", o.jam_after, "seconds until the --jam channels are blocked (default 0: from the start)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--seed", o.seed, "seed of the drop/corrupt/noise generator");
   c->add_option("--load-cells", o.load_cells, "load cells (default: one per motor)")->check(CLI::Range(0, 16));
   c->add_option("--counts-per-rev", o.counts_per_rev,
@@ -556,6 +611,12 @@ int run_board_emu(const BoardEmuOptions& options) {
     std::fprintf(stderr, "board-emu: --robot is for --model icasbot only (got --model %s)\n", o.model.c_str());
     return kExitUsage;
   }
+  for (int ch : o.jam)
+    if (ch >= o.motors || o.model == "icasbot") {
+      std::fprintf(stderr, "board-emu: --jam %d: %s\n", ch,
+                   o.model == "icasbot" ? "jamming is for --model dc_motor or drum" : "no such channel (see --motors)");
+      return kExitUsage;
+    }
   struct sigaction sa {};
   sa.sa_handler = on_stop;
   sigemptyset(&sa.sa_mask);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace servoflow::tools {
 
@@ -23,6 +24,8 @@ struct BoardEmuOptions {
   double latency_ms = 0.0;      // extra one-way delay, each direction
   double stall_after = -1;      // s: the board hangs (no more output, input ignored)
   double disconnect_after = -1; // s: the board goes away (the pty closes)
+  std::vector<int> jam;         // channels whose shaft is blocked (encoder frozen, motor stalled)
+  double jam_after = 0;         // s: from when the jammed channels are blocked
   std::uint64_t seed = 1;
   int load_cells = -1;          // default: one per motor
   int counts_per_rev = 2400;    // ICaSbot: 4 x 600 lines
