@@ -234,6 +234,7 @@ struct LocalNode {
 struct GroupAccumulator {
   std::int64_t period_ns = 0;
   std::int64_t ticks = 0, overruns = 0, skipped = 0;
+  std::int64_t run_at = -1;  // realtime, after falling behind: the one tick of this group run now
   double sum_late = 0, max_late = 0;
   std::vector<float> late_us;  // preallocated, for the p99
 };
@@ -257,6 +258,11 @@ class Executor {
   bool on_gap(std::int64_t t, std::int64_t gap, std::int64_t skipped, std::string& error);
   bool supervise(LocalNode& n, std::int64_t t, std::int64_t now, std::string& error, bool& stop_ok);
   bool run_guards(LocalNode& n, std::int64_t t, std::string& error);
+  bool run_instant(std::int64_t t, std::int64_t now, std::string& error, bool& stop_ok);
+  // A node runs at t when t is one of its ticks and, after the loop fell behind, the latest due one.
+  bool due(const LocalNode& n, std::int64_t t) const {
+    return t % n.period_ns == 0 && (!gated_ || groups_[static_cast<std::size_t>(n.group)].run_at == t);
+  }
   bool is_local(const BuiltNode& n) const { return opt_.process.empty() || n.process == opt_.process; }
 
   BuiltGraph& g_;
@@ -271,6 +277,7 @@ class Executor {
   std::vector<LocalNode> order_;  // local nodes in schedule order
   std::vector<GroupAccumulator> groups_;
   std::unique_ptr<SyncChannel> sync_;  // realtime, several processes: how each process ended
+  bool gated_ = false;                 // this wake runs each group's latest due tick only
   std::string host_;
   std::int64_t wall_start_ = 0;
 };
@@ -729,10 +736,75 @@ bool Executor::run_guards(LocalNode& n, std::int64_t t, std::string& error) {
   return gb.guards->update(t * 1e-9, applied, state(gb.stall_measured), state(gb.reference), state(gb.follow_measured), error);
 }
 
-namespace {
-// Multiples of p in [a, b), a, b >= 0.
-std::int64_t multiples_in(std::int64_t a, std::int64_t b, std::int64_t p) { return (b + p - 1) / p - (a + p - 1) / p; }
-}  // namespace
+// One instant of the schedule at run time t: phase 1 (blocks without direct feedthrough latch
+// their inputs), phase 2 (every due node in order: supervision, step, publish, guards), the
+// recorder's hand-over and the statistics. `now`: when the loop woke for it (realtime). false on
+// a fault (error set; stop_ok when the run may still end with exit 0).
+bool Executor::run_instant(std::int64_t t, std::int64_t now, std::string& error, bool& stop_ok) {
+  // Phase 1: blocks without direct feedthrough see what was published before this instant.
+  for (auto& n : order_) {
+    if (!due(n, t) || n.node->feedthrough) continue;
+    for (auto& in : n.inputs) {
+      if (!in.topic) continue;
+      if (!fetch(in, n, t, true, error)) return false;
+      in.topic->ops->copy(*in.latch, *in.topic->slot);
+    }
+  }
+  // Phase 2: every due node in schedule order.
+  for (auto& n : order_) {
+    if (!due(n, t)) continue;
+    if (n.node->feedthrough)
+      for (auto& in : n.inputs)
+        if (!fetch(in, n, t, false, error)) return false;
+    if (!lockstep_ && n.node->min_max_age_ns > 0 && !supervise(n, t, now, error, stop_ok)) {
+      if (!error.empty()) return false;
+      continue;  // held in its safe state this tick
+    }
+    if (n.node->role == Role::driver) {
+      for (auto& in : n.inputs) {
+        const SlotBase* s = in.latch ? in.latch.get() : (in.topic ? in.topic->slot.get() : nullptr);
+        if (s && s->seq > 0 && !in.topic->ops->finite(*s)) {
+          error = "NaN/Inf reached driver '" + n.node->spec->name + "' on input '" + in.decl->spec.name + "' (" +
+                  in.topic->name + ")";
+          return false;
+        }
+      }
+    }
+    n.ctx.t = t * 1e-9;
+    Status st = Status::ok();
+    try {
+      st = n.node->handle.block->step(n.ctx);
+    } catch (const std::exception& e) {
+      error = "node '" + n.node->spec->name + "' threw from step(): " + e.what();
+      return false;
+    } catch (...) {
+      error = "node '" + n.node->spec->name + "' threw from step()";
+      return false;
+    }
+    if (!st.is_ok()) {
+      error = "node '" + n.node->spec->name + "' faulted at t = " + std::to_string(t * 1e-9) + " s: " + st.message();
+      return false;
+    }
+    publish(n, t);
+    ++n.ctx.tick;
+    if (!run_guards(n, t, error)) return false;
+  }
+  if (recorder_) recorder_->service();
+  // Statistics per group that ran at this instant.
+  const std::int64_t done = lockstep_ ? 0 : now_ns();
+  for (auto& gacc : groups_) {
+    if (t % gacc.period_ns != 0 || (gated_ && gacc.run_at != t)) continue;
+    ++gacc.ticks;
+    if (!lockstep_) {
+      const double late_us = static_cast<double>(now - (wall_start_ + t)) * 1e-3;
+      gacc.sum_late += late_us;
+      gacc.max_late = std::max(gacc.max_late, late_us);
+      if (gacc.late_us.size() < gacc.late_us.capacity()) gacc.late_us.push_back(static_cast<float>(late_us));
+      if (done > wall_start_ + t + gacc.period_ns) ++gacc.overruns;
+    }
+  }
+  return true;
+}
 
 RunReport Executor::run() {
   RunReport report;
@@ -803,116 +875,44 @@ RunReport Executor::run() {
   std::int64_t prev_wake = 0, longest_gap = 0;
   bool faulted = false, stop_ok = false;
 
-  for (std::int64_t k = 0; k <= instants && !faulted; ++k) {
+  for (std::int64_t k = 0; k <= instants && !faulted;) {
     t = k * base;
     if (int s = g_signal.load()) {
       report.message = std::string("stopped by ") + (s == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
                        std::to_string(t * 1e-9) + " s";
       break;
     }
-    std::int64_t late = 0, now = 0;
+    std::int64_t now = 0, k_last = k;
     if (!lockstep_) {
-      std::int64_t deadline = wall_start + t;
-      sleep_until_ns(deadline);
+      sleep_until_ns(wall_start + t);
       now = now_ns();
-      late = now - deadline;
-      std::int64_t skipped = 0;
-      if (late >= base && k < instants) {
-        // A whole tick or more behind: never run the missed ticks back to back (a burst on stale
-        // inputs); count them and carry on at the instant due now.
-        const std::int64_t k2 = std::min(instants, (now - wall_start) / base);
-        for (auto& gacc : groups_) gacc.skipped += multiples_in(k * base, k2 * base, gacc.period_ns);
-        skipped = k2 - k;
-        k = k2;
-        t = k * base;
-        late = now - (wall_start + t);
+      k_last = std::clamp<std::int64_t>((now - wall_start) / base, k, instants);
+      // Behind by a tick or more: each group runs only its latest due tick, never the missed ones
+      // back to back (a burst on stale inputs); those are counted, and every group is back on
+      // the clock.
+      gated_ = k_last > k;
+      for (auto& gacc : groups_) {
+        const std::int64_t p = gacc.period_ns, first = (k * base + p - 1) / p * p, last = k_last * base / p * p;
+        gacc.run_at = last >= first ? last : -1;
+        if (last > first) gacc.skipped += (last - first) / p;
       }
       if (prev_wake > 0) longest_gap = std::max(longest_gap, now - prev_wake);
-      if (prev_wake > 0 && !on_gap(t, now - prev_wake, skipped, error)) {
+      if (prev_wake > 0 && !on_gap(k_last * base, now - prev_wake, k_last - k, error)) {
         faulted = true;
-        last_t = t;
+        last_t = k_last * base;
         break;
       }
       prev_wake = now;
     }
-    // Phase 1: blocks without direct feedthrough see what was published before this instant.
-    for (auto& n : order_) {
-      if (t % n.period_ns != 0 || n.node->feedthrough) continue;
-      for (auto& in : n.inputs) {
-        if (!in.topic) continue;
-        if (!fetch(in, n, t, true, error)) {
-          faulted = true;
-          break;
-        }
-        in.topic->ops->copy(*in.latch, *in.topic->slot);
-      }
+    for (std::int64_t j = k; j <= k_last && !faulted; ++j) {
+      t = j * base;
+      if (gated_ && std::none_of(groups_.begin(), groups_.end(), [&](const GroupAccumulator& g) { return g.run_at == t; }))
+        continue;
+      if (j > k) now = now_ns();
+      if (!run_instant(t, now, error, stop_ok)) faulted = true;
+      last_t = t;
     }
-    // Phase 2: every due node in schedule order.
-    for (auto& n : order_) {
-      if (faulted) break;
-      if (t % n.period_ns != 0) continue;
-      if (n.node->feedthrough)
-        for (auto& in : n.inputs)
-          if (!fetch(in, n, t, false, error)) faulted = true;
-      if (faulted) break;
-      if (!lockstep_ && n.node->min_max_age_ns > 0 && !supervise(n, t, now, error, stop_ok)) {
-        if (!error.empty()) {
-          faulted = true;
-          break;
-        }
-        continue;  // held in its safe state this tick
-      }
-      if (n.node->role == Role::driver) {
-        for (auto& in : n.inputs) {
-          const SlotBase* s = in.latch ? in.latch.get() : (in.topic ? in.topic->slot.get() : nullptr);
-          if (s && s->seq > 0 && !in.topic->ops->finite(*s)) {
-            error = "NaN/Inf reached driver '" + n.node->spec->name + "' on input '" + in.decl->spec.name + "' (" +
-                    in.topic->name + ")";
-            faulted = true;
-          }
-        }
-        if (faulted) break;
-      }
-      n.ctx.t = t * 1e-9;
-      Status st = Status::ok();
-      try {
-        st = n.node->handle.block->step(n.ctx);
-      } catch (const std::exception& e) {
-        error = "node '" + n.node->spec->name + "' threw from step(): " + e.what();
-        faulted = true;
-        break;
-      } catch (...) {
-        error = "node '" + n.node->spec->name + "' threw from step()";
-        faulted = true;
-        break;
-      }
-      if (!st.is_ok()) {
-        error = "node '" + n.node->spec->name + "' faulted at t = " + std::to_string(t * 1e-9) + " s: " + st.message();
-        faulted = true;
-        break;
-      }
-      publish(n, t);
-      ++n.ctx.tick;
-      if (!run_guards(n, t, error)) {
-        faulted = true;
-        break;
-      }
-    }
-    last_t = t;
-    if (recorder_) recorder_->service();
-    // Statistics per group due at this instant.
-    std::int64_t done = lockstep_ ? 0 : now_ns();
-    for (auto& gacc : groups_) {
-      if (t % gacc.period_ns != 0) continue;
-      ++gacc.ticks;
-      if (!lockstep_) {
-        double late_us = late * 1e-3;
-        gacc.sum_late += late_us;
-        gacc.max_late = std::max(gacc.max_late, late_us);
-        if (gacc.late_us.size() < gacc.late_us.capacity()) gacc.late_us.push_back(static_cast<float>(late_us));
-        if (done > wall_start + t + gacc.period_ns) ++gacc.overruns;
-      }
-    }
+    k = k_last + 1;
     if (show_progress && (k & 1023) == 0) {
       std::int64_t w = now_ns();
       if (w > next_progress) {

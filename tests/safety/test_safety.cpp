@@ -156,6 +156,9 @@ bool check_zero_within_bound(const std::vector<std::pair<double, double>>& out, 
       EXPECT_EQ(v, 0.0) << "non-zero output after the safe state, at t = " << t;
     }
   }
+  std::printf("last sample heard at t = %.4f s, bound %.1f ms, judged stale at %.4f s, output zero from %.4f s "
+              "(%.1f ms after the last sample; held %.4g before)\n",
+              s.heard, s.max_age * 1e3, s.at, first_zero, (first_zero - s.heard) * 1e3, held);
   EXPECT_NE(held, 0.0) << "the output was already zero: nothing to show";
   EXPECT_GE(first_zero, 0) << "the output never went to zero";
   EXPECT_LE(first_zero - s.heard, s.max_age + 2 * kPeriod + 1e-9)
@@ -381,6 +384,8 @@ TEST_P(StoppedHwRunner, ZeroAtOnceAfterTheStopAndTheWatchdogTripIsReported) {
   // The board: its largest duty is one the host recorded; the watchdog zeroed it while the host
   // was stopped, after holding it about the timeout (on the board's clock).
   EXPECT_LE(emu.stat("max_duty"), std::round(max_abs(duty) * 10000) + 0.5);
+  std::printf("stop %.1f s: board max duty %.0f, host recorded max %.4f; the watchdog zeroed it after holding %.3f ms\n",
+              stop, emu.stat("max_duty"), max_abs(duty), emu.stat("last_hold_ms"));
   EXPECT_EQ(emu.stats()["last_zero_by"], "watchdog");
   EXPECT_LE(emu.stat("last_hold_ms"), 100.0);
 }
@@ -404,6 +409,8 @@ TEST(Safety, FeedbackDrainedFromTheLineIsJudgedByTheBoardsClock) {
   const std::string err = run.err();
   ASSERT_TRUE(std::regex_search(err, m, std::regex(R"(no FEEDBACK for ([0-9]+) ms \(the one this command would use, by the board's clock; feedback_timeout 100 ms\))")))
       << err;
+  std::printf("after a 1 s stop the newest readable FEEDBACK was %s ms old by the board's clock (pty_full %.0f)\n",
+              m[1].str().c_str(), emu.stat("pty_full"));
   EXPECT_GT(std::stod(m[1]), 100);
   EXPECT_GT(emu.stat("pty_full"), 0) << "the line did not overflow: the premise of this test";
 }
@@ -431,6 +438,8 @@ TEST(Safety, KilledControllerOnTheHardwareZeroesTheBoardWithinTheBound) {
   std::string starved;
   const bool judged = check_zero_within_bound(column(read_csv(dir / "motor.duty.csv"), "value.0"), s, starved);
   if (!judged) GTEST_SKIP() << starved;
+  std::printf("board: last non-zero duty held %.3f ms before a COMMAND zeroed it (last_zero_by=%s)\n",
+              emu.stat("last_hold_ms"), emu.stats()["last_zero_by"].c_str());
   EXPECT_EQ(emu.stats()["last_zero_by"], "command");
   // 2 ms of line and board scheduling on top (the emulator's clock, not the host's).
   EXPECT_LE(emu.stat("last_hold_ms"), (kMaxAge + 2 * kPeriod) * 1e3 + 2.0);
