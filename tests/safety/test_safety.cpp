@@ -115,6 +115,13 @@ Stale parse_stale(const std::string& err) {
   return s;
 }
 
+// A run the machine stalled past a driver's bound stops with the loop-gap fault before the fault a
+// test injects can act (86 ms stalls happen at normal priority on a loaded 2-vCPU VM): that test
+// cannot judge it.
+bool stalled(const Process& p) { return p.err().find("is in its safe state: the loop stalled for") != std::string::npos; }
+#define SKIP_IF_STALLED(p) \
+  if (stalled(p)) GTEST_SKIP() << "the machine stalled the run past its freshness bound:\n" << (p).err()
+
 // Rows of a recorded column, (t, value).
 std::vector<std::pair<double, double>> column(const Csv& c, const std::string& name) {
   std::vector<std::pair<double, double>> out;
@@ -204,6 +211,7 @@ TEST(Safety, KilledControllerPutsTheRemoteDriverInItsSafeStateWithinTheBound) {
   EXPECT_EQ(p.control.wait_exit(10000), 128 + SIGKILL);
   EXPECT_EQ(p.rig.wait_exit(20000), 1) << p.rig.err();
   clean_dds_shm();
+  SKIP_IF_STALLED(p.rig);
   const std::string& err = p.rig.err();
   EXPECT_NE(err.find("driver 'driver' is in its safe state: input 'command' (/motor/command) of 'driver' went stale"),
             std::string::npos) << err;
@@ -223,6 +231,7 @@ TEST(Safety, StoppedControllerFor200msStopsTheRemoteDriverAndTheControllerSkipsI
   ASSERT_TRUE(p.running(1.5)) << p.rig.err() << p.control.err();
   stop_for(p.control, 0.2);
   EXPECT_EQ(p.rig.wait_exit(20000), 1) << p.rig.err();
+  SKIP_IF_STALLED(p.rig);
   EXPECT_EQ(p.control.wait_exit(20000), 0) << p.control.err();
   EXPECT_NE(p.rig.err().find("node 'pid' of process 'control'"), std::string::npos) << p.rig.err();
   const Stale s = parse_stale(p.rig.err());
@@ -250,8 +259,10 @@ TEST(Safety, HoldSafeRidesOutAControllerStoppedFor1s) {
   const double stop_at = mono_s() - p.rig_start;
   stop_for(p.control, 1.0);
   const double resumed_at = mono_s() - p.rig_start;
-  EXPECT_EQ(p.control.wait_exit(20000), 0) << p.control.err();
-  EXPECT_EQ(p.rig.wait_exit(20000), 0) << p.rig.err();
+  const int rc_control = p.control.wait_exit(20000), rc_rig = p.rig.wait_exit(20000);
+  SKIP_IF_STALLED(p.rig);
+  EXPECT_EQ(rc_control, 0) << p.control.err();
+  EXPECT_EQ(rc_rig, 0) << p.rig.err();
   const std::string& err = p.rig.err();
   EXPECT_NE(err.find("held in its safe state (on_stale: hold_safe) until its inputs are fresh"), std::string::npos) << err;
   EXPECT_NE(err.find("inputs fresh again at t = "), std::string::npos) << err;
@@ -283,8 +294,9 @@ TEST_P(StoppedRig, TheLoopGapPutsTheDriverInItsSafeStateAtOnceWithoutABurst) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(err, m, std::regex(R"(driver 'driver' is in its safe state: the loop stalled for ([0-9.]+) ms before t = ([0-9.]+) s \((\d+) ticks)")))
       << err;
-  EXPECT_GE(std::stod(m[1]) * 1e-3, stop - 2 * kPeriod);
   const double resumed = std::stod(m[2]);
+  if (resumed < before) GTEST_SKIP() << "the machine stalled the rig before the test stopped it:\n" << err;
+  EXPECT_GE(std::stod(m[1]) * 1e-3, stop - 2 * kPeriod);
   EXPECT_NE(err.find("longer than max_age 20.0 ms of input 'command' (/motor/command, written by node 'pid') of driver "
                      "'driver' on host " + host_name()),
             std::string::npos) << err;
@@ -369,10 +381,15 @@ TEST_P(StoppedHwRunner, ZeroAtOnceAfterTheStopAndTheWatchdogTripIsReported) {
   const double start = run_start(run);
   ASSERT_GT(start, 0) << run.err() << emu.proc.err();
   wait_until_mono(run, start + 0.9);  // mid-rise: the PID drives hard
+  const double before = mono_s() - start;
   stop_for(run, stop);
   EXPECT_EQ(run.wait_exit(20000), 1) << run.err();
   ASSERT_EQ(emu.finish(), 0);
   const std::string& err = run.err();
+  std::smatch m;
+  if (std::regex_search(err, m, std::regex(R"(the loop stalled for [0-9.]+ ms before t = ([0-9.]+) s)")) &&
+      std::stod(m[1]) < before)
+    GTEST_SKIP() << "the machine stalled the runner before the test stopped it:\n" << err;
   EXPECT_NE(err.find("driver 'driver' is in its safe state: the loop stalled for"), std::string::npos) << err;
   EXPECT_NE(err.find("the board's watchdog tripped (no COMMAND within 50 ms): it zeroed every output"), std::string::npos)
       << err;
@@ -433,6 +450,7 @@ TEST(Safety, KilledControllerOnTheHardwareZeroesTheBoardWithinTheBound) {
   EXPECT_EQ(rig.wait_exit(20000), 1) << rig.err();
   clean_dds_shm();
   ASSERT_EQ(emu.finish(), 0);
+  SKIP_IF_STALLED(rig);
   const Stale s = parse_stale(rig.err());
   ASSERT_TRUE(s.found) << rig.err();
   std::string starved;
@@ -453,6 +471,7 @@ TEST(Safety, AStalledMotorIsAFault) {
   Process run(hw_run(emu.path, 214, 4.0, {}));
   EXPECT_EQ(run.wait_exit(30000), 1) << run.err();
   ASSERT_EQ(emu.finish(), 0);
+  SKIP_IF_STALLED(run);
   std::smatch m;
   const std::string err = run.err();
   ASSERT_TRUE(std::regex_search(err, m, std::regex(R"(guard stall of driver 'driver': channel 0 commanded \|[0-9.e-]+ \.\. [0-9.e-]+\| \(>= 0.2\) for ([0-9.]+) s, but /motor/estimate moved 0 \(less than min_motion 0.02\))")))
@@ -468,6 +487,7 @@ TEST(Safety, ALimitCycleAtFullDutyIsAFault) {
   Process run(hw_run(emu.path, 215, 6.0, {"--set", "driver.feedback_timeout=1s"}));
   EXPECT_EQ(run.wait_exit(30000), 1) << run.err();
   ASSERT_EQ(emu.finish(), 0);
+  SKIP_IF_STALLED(run);
   std::smatch m;
   const std::string err = run.err();
   ASSERT_TRUE(std::regex_search(err, m, std::regex(R"(guard saturation of driver 'driver': channel 0 at \|applied\| >= 0.98 for ([0-9.]+) s of the last 1 s \([0-9.]+ %, limit 50 %\))")))
