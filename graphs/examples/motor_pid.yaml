@@ -10,7 +10,8 @@
 #   dev=/dev/ttyUSB0   # or the path `servoflow board-emu --counts-per-rev 4096` prints
 #   servoflow run graphs/examples/motor_pid.yaml --variant hw \
 #       --set board.device=$dev
-# (the variant switches the clock to realtime; the driver refuses to run faster than real time).
+# (the variant switches the clock to realtime; the board blocks refuse a lockstep graph when it is built;
+# the emulator must count 4096 per revolution, like the estimator, or the board is refused).
 graph: motor_pid
 include: [motor.yaml]
 clock: {mode: lockstep, period: 1ms, duration: 10s}

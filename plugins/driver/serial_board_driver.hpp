@@ -5,10 +5,13 @@
 //   output: applied (ActuatorCommand[n], 1: the duty sent, after the wire's 1e-4 quantisation)
 // Each step: read the line, check the link, then send one COMMAND frame. A command outside
 // [min, max] never reaches the wire: the block faults (out_of_range: fault, the default) or
-// clamps (out_of_range: clamp). Feedback loss (no FEEDBACK for feedback_timeout) or a hang-up
-// sends zero and faults with a message naming the device and what was last received; the
-// board's own watchdog (watchdog_timeout, sent in the CONFIG) zeroes the outputs if this process
-// dies. safe_state() sends zero. The connection is shared with estimator.serial_board on the same
+// clamps (out_of_range: clamp). Stale feedback (the FEEDBACK this command is computed from is
+// older than feedback_timeout by the board's clock) or a hang-up sends zero and faults with a
+// message naming the device and what was last received; the board's own watchdog
+// (watchdog_timeout, sent in the CONFIG) zeroes the outputs if this process dies, and a trip is
+// a warning. safe_state() sends zero (the runtime calls it when the command goes stale, see
+// docs/safety.md). A lockstep graph, or a board that does not match (plugins/board_link), is
+// refused before anything is sent. The connection is shared with estimator.serial_board on the same
 // device (plugins/board_link). The port opens in activate(), never in configure(), so graphs
 // check without hardware. step() does not allocate; it reads the monotonic clock because a wire
 // timeout is wall time whatever the executor's clock (a board graph runs in realtime mode).
