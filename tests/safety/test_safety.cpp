@@ -71,6 +71,28 @@ void wait_until_mono(Process& p, double until) {
   p.wait_until([&] { return mono_s() >= until; }, static_cast<int>(std::max(0.0, until - mono_s()) * 1000) + 50);
 }
 
+// Waits (reading the child's pipes, 20 ms at a time) until `done()` or `timeout_ms` passed.
+template <class Pred> bool wait_for(Process& p, Pred done, int timeout_ms) {
+  const std::int64_t deadline = mono_ms() + timeout_ms;
+  while (!done()) {
+    if (mono_ms() >= deadline) return false;
+    p.wait_until([&] { return done() || mono_ms() >= deadline; }, 20);
+  }
+  return true;
+}
+
+// A recorded column has a non-zero value already (the recorder writes every 50 ms): the driver
+// has heard its controller, whatever discovery took.
+bool has_nonzero(const fs::path& csv, const std::string& col) {
+  if (!fs::exists(csv)) return false;
+  const Csv c = read_csv(csv);
+  const int k = c.column(col);
+  if (k < 0) return false;
+  for (const auto& r : c.rows)
+    if (r.size() > static_cast<std::size_t>(k) && r[static_cast<std::size_t>(k)] != 0.0) return true;
+  return false;
+}
+
 // SIGSTOP for at least `seconds`, then SIGCONT.
 void stop_for(Process& p, double seconds) {
   p.signal(SIGSTOP);
@@ -192,13 +214,15 @@ struct TwoProcess {
         }()) {
     rig_start = run_start(rig);
     control_start = run_start(control);
+    this->rig_dir = rig_dir;
   }
   // Both have run `t` seconds and the rig's driver has heard the controller.
   bool running(double t) {
     if (rig_start < 0 || control_start < 0) return false;
     wait_until_mono(control, std::max(rig_start, control_start) + t);
-    return true;
+    return wait_for(rig, [&] { return has_nonzero(rig_dir / "motor.voltage.csv", "value.0"); }, 20000);
   }
+  fs::path rig_dir;
   Process rig, control;
   double rig_start = -1, control_start = -1;
 };
@@ -277,6 +301,30 @@ TEST(Safety, HoldSafeRidesOutAControllerStoppedFor1s) {
     if (t > resumed_at + 0.2 && v != 0.0) ++after;
   EXPECT_GT(after, 100) << "the driver did not resume";
   if (!judged) GTEST_SKIP() << starved;
+}
+
+// The rig (the driver's process) dies: nothing is left to zero a simulated motor (on hardware the
+// board's watchdog does, Hil.WatchdogZeroesTheOutputsWhenTheRunnerIsKilled); the controller,
+// which has no driver, runs to its end, and the rig's recording holds whole rows.
+TEST(Safety, KilledRigLeavesWholeRowsAndTheControllerRunsOn) {
+  const fs::path dir = out_dir("kill_rig");
+  TwoProcess p(205, 4.0, dir);
+  ASSERT_TRUE(p.running(1.5)) << p.rig.err() << p.control.err();
+  const double killed_at = mono_s() - p.rig_start;
+  p.rig.signal(SIGKILL);
+  EXPECT_EQ(p.rig.wait_exit(10000), 128 + SIGKILL);
+  EXPECT_EQ(p.control.wait_exit(20000), 0) << p.control.err();
+  clean_dds_shm();
+  for (const char* f : {"motor.voltage.csv", "motor.plant_state.csv", "motor.sensors.csv", "motor.estimate.csv"}) {
+    const std::string text = slurp(dir / f);
+    ASSERT_FALSE(text.empty()) << f;
+    EXPECT_EQ(text.back(), '\n') << f << ": torn last line";
+    const Csv c = read_csv(dir / f);
+    ASSERT_FALSE(c.rows.empty()) << f;
+    for (std::size_t i = 0; i < c.rows.size(); ++i) ASSERT_EQ(c.rows[i][1], static_cast<double>(i + 1)) << f;
+    EXPECT_LE(c.rows.back()[0], killed_at) << f;
+    std::printf("%s: rig killed at t = %.3f s, the file holds up to %.4f s\n", f, killed_at, c.rows.back()[0]);
+  }
 }
 
 class StoppedRig : public ::testing::TestWithParam<int> {};
@@ -409,9 +457,10 @@ TEST_P(StoppedHwRunner, ZeroAtOnceAfterTheStopAndTheWatchdogTripIsReported) {
 
 INSTANTIATE_TEST_SUITE_P(Ms, StoppedHwRunner, ::testing::Values(200, 1000));
 
-// The pty holds 0.66 s of 1 kHz FEEDBACK (20 kB): after a 1 s stop the newest frame the host can
-// read is ~0.34 s old by the board's clock, although it was read just now. With the loop-gap rule
-// out of the way (max_age 5 s), feedback_timeout must see that age.
+// A 1 s stop overflows the pty (the emulator drops what it cannot write): the newest frame the
+// host can read then is hundreds of ms old by the board's clock (measured 873-879 ms), although
+// it was read just now. With the loop-gap rule out of the way (max_age 5 s), feedback_timeout
+// must see that age.
 TEST(Safety, FeedbackDrainedFromTheLineIsJudgedByTheBoardsClock) {
   Emulator emu({"--motors", "1", "--counts-per-rev", "4096"});
   ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
@@ -445,6 +494,8 @@ TEST(Safety, KilledControllerOnTheHardwareZeroesTheBoardWithinTheBound) {
   ASSERT_GT(rs, 0) << rig.err() << emu.proc.err();
   ASSERT_GT(cs, 0) << control.err();
   wait_until_mono(control, std::max(rs, cs) + 0.9);  // mid-rise for the controller
+  ASSERT_TRUE(wait_for(rig, [&] { return has_nonzero(dir / "motor.duty.csv", "value.0"); }, 20000))
+      << "the rig never heard the controller:\n" << rig.err();
   control.signal(SIGKILL);
   EXPECT_EQ(control.wait_exit(10000), 128 + SIGKILL);
   EXPECT_EQ(rig.wait_exit(20000), 1) << rig.err();
