@@ -11,11 +11,14 @@ packages=(
   libboost-dev libboost-filesystem-dev
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  liborocos-kdl-dev
+  liborocos-kdl-dev liburdfdom-dev   # components/chain: KDL algorithms, URDF parsing
   gnuplot-nox   # plots (servoflow plot / experiment): its pngcairo and svg terminals work headless
   clang libclang-rt-14-dev   # the board protocol fuzz target (libFuzzer)
   libcpp-httplib-dev   # servoflow view's web server
+  libzstd-dev zlib1g-dev   # MCAP recordings: zstd-compressed chunks, CRC-32
   chromium             # servoflow view's test drives it headless
+  libssl-dev           # servoflow security: credentials made and checked with libcrypto
+  iproute2 tcpdump     # multi-host tests in network namespaces; the capture check of DDS Security
 )
 # npm installs the view's plot library (uPlot) into the build tree. A machine that already has
 # Node.js with npm (from elsewhere than Debian) keeps it; Debian's npm would conflict with it.
