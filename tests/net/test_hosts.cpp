@@ -15,6 +15,7 @@
 #include "../hil/process.hpp"
 #include "netns.hpp"
 #include "test_util.hpp"
+#include "../support/stale_checks.hpp"
 
 namespace fs = std::filesystem;
 using servoflow::test::Child;
@@ -22,6 +23,7 @@ using servoflow::test::NetNamespaces;
 using servoflow::test::Process;
 using servoflow::test::read_csv;
 using servoflow::test::slurp;
+using namespace servoflow::test::stale;
 
 namespace {
 
@@ -83,15 +85,19 @@ TEST(Hosts, LockstepAcrossTwoHostsMatchesOneProcess) {
   expect_same_csvs(d / "one", {d / "rig", d / "control"}, 6);
 }
 
-// "  10000 Hz      10001 ..." of a realtime run's report: the ticks of the group at `hz`.
+// "  10000 Hz  9804  199  32.1 us  87.9 us  161.4 us  197" of a realtime run's report: the
+// instants of the group at `hz`, ticks run plus ticks skipped.
 long ticks_of(const std::string& report, int hz) {
   std::istringstream lines(report);
   for (std::string line; std::getline(lines, line);) {
     std::istringstream f(line);
-    double rate = 0;
-    std::string unit;
-    long ticks = -1;
-    if (f >> rate >> unit >> ticks && unit == "Hz" && static_cast<int>(rate) == hz) return ticks;
+    double rate = 0, jitter = 0;
+    std::string unit, us;
+    long ticks = -1, overruns = 0, skipped = 0;
+    if (!(f >> rate >> unit >> ticks) || unit != "Hz" || static_cast<int>(rate) != hz) continue;
+    f >> overruns;
+    for (int i = 0; i < 3; ++i) f >> jitter >> us;
+    return f >> skipped ? ticks + skipped : -1;
   }
   return -1;
 }
@@ -102,6 +108,7 @@ TEST(Hosts, RealtimeAcrossTwoHostsReportsItsStatistics) {
   ChildOn ctl(hosts, 0, {"run", kMotorPid, "--process", "control", "--domain", "7", "--mode", "realtime", "--duration", "1"});
   ASSERT_EQ(ctl.wait(), 0) << ctl.err();
   ASSERT_EQ(rig.wait(), 0) << rig.err();
+  // Every instant is either run or skipped (a loop that falls behind skips, never bursts).
   EXPECT_EQ(ticks_of(rig.err(), 10000), 10001) << rig.err();
   EXPECT_EQ(ticks_of(rig.err(), 1000), 1001) << rig.err();
   EXPECT_EQ(ticks_of(ctl.err(), 1000), 1001) << ctl.err();
@@ -110,14 +117,19 @@ TEST(Hosts, RealtimeAcrossTwoHostsReportsItsStatistics) {
 
 // A realtime run of both processes, recording, on hosts 0 (control) and 1 (rig).
 struct SplitRealtime {
-  SplitRealtime(const NetNamespaces& n, const fs::path& d, std::vector<std::string> extra = {})
-      : rig(n, 1, args("rig", d, extra)), ctl(n, 0, args("control", d, extra)) {
+  SplitRealtime(const NetNamespaces& n, const fs::path& d, std::vector<std::string> extra = {},
+                std::vector<std::string> rig_extra = {})
+      : rig(n, 1, args("rig", d, concat(extra, rig_extra))), ctl(n, 0, args("control", d, extra)) {
     ready = rig.wait_for("running 'motor_pid'") && ctl.wait_for("running 'motor_pid'");
   }
   static std::vector<std::string> args(const std::string& proc, const fs::path& d, const std::vector<std::string>& extra) {
     std::vector<std::string> a{"run", kMotorPid, "--process", proc, "--domain", "7", "--mode", "realtime",
                                "--duration", "60", "--record", (d / proc).string()};
     a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  static std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
     return a;
   }
   void stop() {
@@ -181,60 +193,94 @@ TEST(Hosts, TopicsEchoAndRecordFromAThirdHost) {
   }
 }
 
-// Pulling the rig's cable mid-run and plugging it back. What holds today (no input freshness
-// yet): both processes keep running; the rig's driver holds the last command it received for
-// the whole outage; when the cable is back the rig follows the controller's commands again
-// (reliable DDS repairs what the writer still has, the participants stay matched while the
-// outage is shorter than the 20 s lease).
-TEST(Hosts, CablePulledMidRunAndPluggedBack) {
-  MAKE_HOSTS(hosts, "cab", 2, 4, true);
-  fs::path d = temp_dir("cable");
-  // A 20 s move: the controller's command changes every millisecond during the outage.
-  SplitRealtime g(hosts, d, {"--set", "trajectory.duration=20"});
-  ASSERT_TRUE(g.ready) << g.rig.err() << g.ctl.err();
-  // The controller's own commands, echoed on its host, pace the test (1 line per ms of its run).
-  Process echo(on(hosts, 0, {"echo", "/motor/command", "--domain", "7", "--field", "value.0"}));
-  std::size_t seen = 0;
-  auto lines_after = [&](std::size_t n) {
+// Pulling the rig's cable mid-run: the rig hears no command from the controller on the other
+// host, and its driver's command input goes stale like that of a killed controller
+// (docs/safety.md). `outage` paces the test by the controller's own commands, echoed on its host
+// (1 line per ms of its run): 500 before the cable is pulled, 1500 while it is out, 3000 after.
+struct CableOutage {
+  CableOutage(NetNamespaces& n, const fs::path& d, std::vector<std::string> rig_extra = {})
+      : hosts(n), g(n, d, {"--set", "trajectory.duration=20"}, std::move(rig_extra)),
+        echo(on(n, 0, {"echo", "/motor/command", "--domain", "7", "--field", "value.0"})) {}
+  bool lines_after(std::size_t n) {
     return echo.wait_until(
         [&] {
           seen = static_cast<std::size_t>(std::count(echo.out().begin(), echo.out().end(), '\n'));
           return seen >= n;
         },
         30000);
-  };
-  ASSERT_TRUE(lines_after(500)) << echo.err();
-  ASSERT_TRUE(hosts.cable_out(1));
-  ASSERT_TRUE(lines_after(seen + 1500)) << echo.err();
-  ASSERT_TRUE(hosts.cable_in(1));
-  ASSERT_TRUE(lines_after(seen + 3000)) << echo.err();
-  g.stop();
-  ASSERT_EQ(g.ctl.wait(), 0) << g.ctl.err();
-  ASSERT_EQ(g.rig.wait(), 0) << g.rig.err();
-
-  auto volts = read_csv(d / "rig" / "motor.voltage.csv");
-  auto cmds = read_csv(d / "control" / "motor.command.csv");
-  ASSERT_GT(volts.rows.size(), 4000u);
-  std::set<double> commanded;
-  for (const auto& r : cmds.rows) commanded.insert(r[2]);
-  // The longest stretch of one applied value: the outage, held.
-  std::size_t longest = 0, run = 1, end_of_longest = 0;
-  for (std::size_t i = 1; i < volts.rows.size(); ++i) {
-    run = volts.rows[i][2] == volts.rows[i - 1][2] ? run + 1 : 1;
-    if (run > longest) longest = run, end_of_longest = i;
   }
-  EXPECT_GE(longest, 1000u) << "the driver held one command through the 1.5 s outage";
-  double held = volts.rows[end_of_longest][2];
-  EXPECT_NE(held, 0.0) << "no safe state yet: the held value is the last command, not zero";
-  EXPECT_TRUE(commanded.count(held)) << "the held value is a command the controller sent";
-  // After the outage the applied values change again and are the controller's commands.
+  bool outage() {
+    return lines_after(500) && hosts.cable_out(1) && lines_after(seen + 1500) && hosts.cable_in(1) &&
+           lines_after(seen + 3000);
+  }
+  NetNamespaces& hosts;
+  SplitRealtime g;
+  Process echo;
+  std::size_t seen = 0;
+};
+
+// By default the rig's driver goes to zero within its bound and the rig stops with exit 1,
+// naming the silent writer; the controller (no driver) runs on until it is stopped.
+TEST(Hosts, CablePulledPutsTheRigsDriverInItsSafeStateWithinTheBound) {
+  MAKE_HOSTS(hosts, "cab", 2, 4, true);
+  fs::path d = temp_dir("cable");
+  CableOutage c(hosts, d);
+  ASSERT_TRUE(c.g.ready) << c.g.rig.err() << c.g.ctl.err();
+  ASSERT_TRUE(c.outage()) << c.echo.err();
+  c.g.stop();
+  ASSERT_EQ(c.g.ctl.wait(), 0) << c.g.ctl.err();
+  ASSERT_EQ(c.g.rig.wait(), 1) << c.g.rig.err();
+  SKIP_IF_STALLED(c.g.rig);
+  const std::string& err = c.g.rig.err();
+  EXPECT_NE(err.find("input 'command' (/motor/command) of 'driver' went stale"), std::string::npos) << err;
+  EXPECT_NE(err.find("Its writer: node 'pid' of process 'control'"), std::string::npos) << err;
+  const Stale s = parse_stale(err);
+  ASSERT_TRUE(s.found) << err;
+  EXPECT_DOUBLE_EQ(s.max_age, 0.020);
+  std::string starved;
+  if (!check_zero_within_bound(column(read_csv(d / "rig" / "motor.voltage.csv"), "value.0"), s, starved))
+    GTEST_SKIP() << starved;
+}
+
+// With `on_stale: hold_safe` the rig's driver stays at zero through the outage and follows the
+// controller again once the cable is back (reliable DDS repairs what the writer still has; the
+// participants stay matched while the outage is shorter than the 20 s lease); both exit 0.
+TEST(Hosts, CablePulledWithHoldSafeIsZeroThroughTheOutageAndResumes) {
+  MAKE_HOSTS(hosts, "cah", 2, 6, true);
+  fs::path d = temp_dir("cable_hold");
+  CableOutage c(hosts, d, {"--set", "driver.on_stale=hold_safe"});
+  ASSERT_TRUE(c.g.ready) << c.g.rig.err() << c.g.ctl.err();
+  ASSERT_TRUE(c.outage()) << c.echo.err();
+  c.g.stop();
+  ASSERT_EQ(c.g.ctl.wait(), 0) << c.g.ctl.err();
+  ASSERT_EQ(c.g.rig.wait(), 0) << c.g.rig.err();
+  SKIP_IF_STALLED(c.g.rig);
+  const std::string& err = c.g.rig.err();
+  EXPECT_NE(err.find("held in its safe state (on_stale: hold_safe)"), std::string::npos) << err;
+  EXPECT_NE(err.find("inputs fresh again at t = "), std::string::npos) << err;
+  const Stale s = parse_stale(err);
+  ASSERT_TRUE(s.found) << err;
+  const auto volts = column(read_csv(d / "rig" / "motor.voltage.csv"), "value.0");
+  std::string starved;
+  const bool judged = check_zero_within_bound(volts, s, starved, s.at + 1.0);
+  // Zero for (nearly) the whole 1.5 s outage, then the controller's commands again, moving.
+  std::set<double> commanded;
+  for (const auto& r : read_csv(d / "control" / "motor.command.csv").rows) commanded.insert(r[2]);
+  double zero_until = s.at;
+  for (const auto& [t, v] : volts) {
+    if (t <= s.at) continue;
+    if (v != 0.0) break;
+    zero_until = t;
+  }
+  EXPECT_GE(zero_until - s.at, 1.0) << "held at zero through the outage";
   std::size_t after = 0, matching = 0;
-  for (std::size_t i = end_of_longest + 1; i < volts.rows.size(); ++i, ++after) matching += commanded.count(volts.rows[i][2]);
+  std::set<double> distinct_after;
+  for (const auto& [t, v] : volts)
+    if (t > zero_until) ++after, matching += commanded.count(v), distinct_after.insert(v);
   ASSERT_GT(after, 1000u);
   EXPECT_EQ(matching, after) << "every value applied after the cable is back was commanded";
-  std::set<double> distinct_after;
-  for (std::size_t i = end_of_longest + 1; i < volts.rows.size(); ++i) distinct_after.insert(volts.rows[i][2]);
   EXPECT_GT(distinct_after.size(), 500u) << "and the rig follows the moving command again";
+  if (!judged) GTEST_SKIP() << starved;
 }
 
 // With multicast off nothing is found without the server; through `servoflow discovery` on a
