@@ -4,10 +4,13 @@
 //   output: applied (ActuatorCommand[n], 1: the duty sent, after the wire's 1e-4 quantisation)
 // Each step: read the line, check the link, then send one COMMAND frame. A command outside
 // [min, max] never reaches the wire: the block faults (out_of_range: fault, the default) or
-// clamps (out_of_range: clamp). Feedback loss (no FEEDBACK for feedback_timeout) or a hang-up
-// sends zero and faults with a message naming the device and what was last received; the
-// board's own watchdog (watchdog_timeout, sent in the CONFIG) zeroes the outputs if this process
-// dies. safe_state() sends zero. The connection is shared with estimator.serial_board on the same
+// clamps (out_of_range: clamp). Stale feedback (the FEEDBACK this command is computed from is
+// older than feedback_timeout by the board's clock) or a hang-up sends zero and faults with a
+// message naming the device and what was last received; the board's own watchdog
+// (watchdog_timeout, sent in the CONFIG) zeroes the outputs if this process dies, and a trip is
+// a warning. safe_state() sends zero (the runtime calls it when the command goes stale, see
+// docs/safety.md). A lockstep graph, or a board that does not match (plugins/board_link), is
+// refused before anything is sent. The connection is shared with estimator.serial_board on the same
 // device (plugins/board_link). The port opens in activate(), never in configure(), so graphs
 // check without hardware. step() does not allocate; it reads the monotonic clock because a wire
 // timeout is wall time whatever the executor's clock (a board graph runs in realtime mode).
@@ -42,6 +45,7 @@ class SerialBoardDriver : public Block {
  private:
   Status fail(const char* format, ...) __attribute__((format(printf, 2, 3)));
   void send_zero();
+  void note_trips(std::int64_t now);
 
   std::string device_ = "/dev/ttyUSB0";
   int baud_ = 1000000;
@@ -51,12 +55,14 @@ class SerialBoardDriver : public Block {
   double watchdog_timeout_ = 0.05;
   double feedback_timeout_ = 0.1;
   double connect_timeout_ = 1.0;
+  int board_channels_ = 0;
 
   std::string node_;
   Logger* log_ = nullptr;
   std::shared_ptr<board::BoardLink> link_;
   bool active_ = false;
   std::int64_t activated_ns_ = 0;
+  std::uint64_t trips_seen_ = 0;
   std::array<std::int16_t, board::kMaxBoardChannels> duty_{};
   std::array<char, 512> fault_{};
   Input<ActuatorCommand> command_;
@@ -81,10 +87,17 @@ void SerialBoardDriver::declare_params(ParamSchema& s) {
   s.add("feedback_timeout", &feedback_timeout_, "fault when no FEEDBACK arrived for this long", "s").positive();
   s.add("connect_timeout", &connect_timeout_, "activation fails when the board has not answered the CONFIG by then", "s")
       .positive();
+  s.add("board_channels", &board_channels_, "channels the board must report (0 = exactly `channels`); refused otherwise")
+      .range(0, board::kMaxBoardChannels);
 }
 
 void SerialBoardDriver::configure(ConfigureContext& ctx) {
   if (!(min_ < max_)) throw ConfigError("min must be < max (both 0 drives nothing)");
+  if (!ctx.realtime())
+    throw ConfigError("a board graph needs clock.mode realtime (--mode realtime): in lockstep the graph runs as fast as "
+                      "the CPU allows, faster than a motor can follow; nothing was sent");
+  if (board_channels_ != 0 && board_channels_ < channels_)
+    throw ConfigError("board_channels " + std::to_string(board_channels_) + " is fewer than channels " + std::to_string(channels_));
   if (!board::SerialPort::baud_supported(baud_)) {
     std::string valid;
     for (int b : board::SerialPort::supported_bauds()) valid += (valid.empty() ? "" : ", ") + std::to_string(b);
@@ -94,7 +107,7 @@ void SerialBoardDriver::configure(ConfigureContext& ctx) {
   log_ = &ctx.log();
   if (link_) link_->clear_driver(node_);
   link_ = board::acquire_board_link(device_, baud_);
-  link_->set_driver(board::DriverPart{node_, channels_, watchdog_timeout_});
+  link_->set_driver(board::DriverPart{node_, channels_, watchdog_timeout_, board_channels_});
   ctx.input("command", command_, channels_, "1", "PWM duty fraction per channel, sign = direction");
   ctx.output("applied", applied_, channels_, "1", "duty sent to the board (quantised to 1e-4)");
 }
@@ -105,6 +118,9 @@ void SerialBoardDriver::activate() {
   activated_ns_ = board::BoardClient::monotonic_ns();
   duty_.fill(0);
   applied_.value().value.setZero();
+  trips_seen_ = link_->client().stats().watchdog_trips;
+  if (log_)
+    for (const auto& w : link_->take_warnings()) log_->warn(w);
   const auto& ack = link_->client().ack();
   if (log_)
     log_->info("board " + device_ + " at " + std::to_string(baud_) + " baud: " + std::to_string(channels_) + " of " +
@@ -131,10 +147,24 @@ Status SerialBoardDriver::fail(const char* format, ...) {
   return Status::fault(fault_.data());
 }
 
+// A watchdog trip mid-run means the host was late by the whole timeout: worth a warning when it
+// happens (rare: the only allocation on this path).
+void SerialBoardDriver::note_trips(std::int64_t now) {
+  board::BoardClient& c = link_->client();
+  if (c.stats().watchdog_trips == trips_seen_) return;
+  trips_seen_ = c.stats().watchdog_trips;
+  if (log_)
+    log_->warn("board " + device_ + ": the board's watchdog tripped (no COMMAND within " +
+               std::to_string(c.ack().watchdog_ms) + " ms): it zeroed every output; FEEDBACK at board time " +
+               std::to_string(c.feedback().time_us * 1e-6) + " s, " + std::to_string(c.feedback_age_ns(now) * 1e-6) +
+               " ms ago; trip " + std::to_string(trips_seen_) + " of this run");
+}
+
 Status SerialBoardDriver::step(const StepContext& ctx) {
   board::BoardClient& c = link_->client();
   const std::int64_t now = board::BoardClient::monotonic_ns();
   c.poll(now);
+  note_trips(now);
   // Realtime ticks never run early, so an executor clock ahead of the wall clock means lockstep
   // (simulated time, as fast as possible): a real motor cannot follow that.
   if (ctx.t - (now - activated_ns_) * 1e-9 > 0.02)
@@ -146,10 +176,14 @@ Status SerialBoardDriver::step(const StepContext& ctx) {
     board::describe_last_received(c, now, last, sizeof last);
     return fail("board %s disconnected (%s); %s", device_.c_str(), c.io_error(), last);
   }
-  const std::int64_t since = c.has_feedback() && c.feedback_ns() > activated_ns_ ? c.feedback_ns() : activated_ns_;
-  if ((now - since) * 1e-9 > feedback_timeout_) {
+  // The age of what this command is computed from, by the board's clock: the FEEDBACK the
+  // estimator last used (else the latest). A backlog drained after the host was stopped is old.
+  const std::uint64_t basis = link_->consumed_us() ? link_->consumed_us() : c.feedback().time_us;
+  const std::int64_t age = c.has_feedback() ? c.age_ns(basis, now) : now - activated_ns_;
+  if (age * 1e-9 > feedback_timeout_) {
     board::describe_last_received(c, now, last, sizeof last);
-    return fail("board %s: no FEEDBACK for %.0f ms (feedback_timeout %.0f ms); %s", device_.c_str(), (now - since) * 1e-6,
+    return fail("board %s: no FEEDBACK for %.0f ms (%s; feedback_timeout %.0f ms); %s", device_.c_str(), age * 1e-6,
+                c.has_feedback() ? "the one this command would use, by the board's clock" : "since activation",
                 feedback_timeout_ * 1e3, last);
   }
   ActuatorCommand& out = applied_.value();
@@ -174,7 +208,13 @@ Status SerialBoardDriver::step(const StepContext& ctx) {
   return Status::ok();
 }
 
-void SerialBoardDriver::safe_state() { send_zero(); }
+void SerialBoardDriver::safe_state() {
+  send_zero();
+  if (!link_ || !active_) return;
+  const std::int64_t now = board::BoardClient::monotonic_ns();
+  link_->client().poll(now);  // held safe for a while: keep draining the line, and notice trips
+  note_trips(now);
+}
 
 void SerialBoardDriver::deactivate() {
   if (!active_) return;

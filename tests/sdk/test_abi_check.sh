@@ -29,13 +29,16 @@ expect_ok
 # A changed struct is.
 sed -i 's/  int aux_size = 0;/  int aux_size = 0;\n  int added_field = 0;/' "$tmp/sdk/ports.hpp"
 grep -q added_field "$tmp/sdk/ports.hpp" || fail "the test could not edit ports.hpp"
+abi=$(sed -n 's/^constexpr std::uint32_t kAbiVersion = \([0-9]*\);$/\1/p' "$tmp/sdk/version.hpp.in")
+[ -n "$abi" ] || fail "no kAbiVersion in version.hpp.in"
+next=$((abi + 1))
 expect_error "Bump kAbiVersion"
-expect_error "still 1"
+expect_error "still $abi"
 
 # Bumped but not recorded, then recorded.
-sed -i 's/kAbiVersion = 1;/kAbiVersion = 2;/' "$tmp/sdk/version.hpp.in"
-expect_error "kAbiVersion is 2 but"
+sed -i "s/kAbiVersion = $abi;/kAbiVersion = $next;/" "$tmp/sdk/version.hpp.in"
+expect_error "kAbiVersion is $next but"
 expect_ok -DMODE=update
-grep -q "^abi 2 sha256 [0-9a-f]\{64\}$" "$tmp/abi.txt" || fail "record: $(cat "$tmp/abi.txt")"
+grep -q "^abi $next sha256 [0-9a-f]\{64\}$" "$tmp/abi.txt" || fail "record: $(cat "$tmp/abi.txt")"
 expect_ok
 echo "ok: comment passes, code change without a bump fails, bump + update passes"

@@ -7,6 +7,7 @@
 //   test.throw    passes in through; throws from t >= at
 //   test.nan      out = NaN from t >= at
 //   test.alloc    out = in, allocating `allocations` times per step (for the harness's counter)
+//   test.driver   out = gain * in, role driver (safe state: out = 0)
 
 #include <cmath>
 #include <limits>
@@ -130,6 +131,12 @@ class Alloc : public Gain {
   double sink_ = 0.0;
 };
 
+class Driver : public Gain {
+ public:
+  Role role() const override { return Role::driver; }
+  void safe_state() override { out_->value.setZero(); }
+};
+
 }  // namespace
 }  // namespace servoflow
 
@@ -140,3 +147,4 @@ SERVOFLOW_REGISTER_BLOCK(servoflow::Delay, "test.delay", "one-tick delay, no dir
 SERVOFLOW_REGISTER_BLOCK(servoflow::Fault, "test.fault", "faults from t >= at")
 SERVOFLOW_REGISTER_BLOCK(servoflow::Throw, "test.throw", "throws from t >= at")
 SERVOFLOW_REGISTER_BLOCK(servoflow::Nan, "test.nan", "NaN from t >= at")
+SERVOFLOW_REGISTER_BLOCK(servoflow::Driver, "test.driver", "gain with the driver role (safe state 0)")
