@@ -48,8 +48,10 @@ struct Port {
 // Ports as configure() declares them, with the builder's checks.
 class HarnessContext : public ConfigureContext {
  public:
-  HarnessContext(const std::string& node, Logger& log, double period, std::vector<Port>& in, std::vector<Port>& out)
-      : node_(node), log_(log), period_(period), in_(in), out_(out) {}
+  HarnessContext(const std::string& node, Logger& log, double period, bool realtime, std::vector<Port>& in,
+                 std::vector<Port>& out)
+      : node_(node), log_(log), period_(period), realtime_(realtime), in_(in), out_(out) {}
+  bool realtime() const override { return realtime_; }
   const std::string& node_name() const override { return node_; }
   Logger& log() override { return log_; }
   double period() const override { return period_; }
@@ -82,6 +84,7 @@ class HarnessContext : public ConfigureContext {
   std::string node_;
   Logger& log_;
   double period_;
+  bool realtime_;
   std::vector<Port>& in_;
   std::vector<Port>& out_;
 };
@@ -98,6 +101,7 @@ struct BlockHarness::State {
   std::vector<Port> inputs, outputs;
   std::vector<PortSpec> input_specs, output_specs;
   double period = 1e-3;
+  bool realtime = false;  // what configure() tells the block
   StepContext ctx;
 
   Port& port(std::vector<Port>& ports, const std::string& name, const char* kind) {
@@ -149,6 +153,11 @@ std::string BlockHarness::configure_error(const std::string& params_yaml, double
   return "";
 }
 
+BlockHarness& BlockHarness::realtime(bool on) {
+  state_->realtime = on;
+  return *this;
+}
+
 BlockHarness& BlockHarness::configure(const std::string& params_yaml, double period, const std::string& definitions_file) {
   State& s = *state_;
   if (s.configured_once) {
@@ -172,7 +181,7 @@ BlockHarness& BlockHarness::configure(const std::string& params_yaml, double per
   const SourceLocation where{"<params>", 0, 0};
   bind_params_text(schema, params_yaml, ParamsSource{"<params>", s.name, s.name, definitions_file, where}, diag);
   if (!diag.ok()) throw HarnessError(diag.format());
-  HarnessContext ctx(s.name, s.logger, period, s.inputs, s.outputs);
+  HarnessContext ctx(s.name, s.logger, period, s.realtime, s.inputs, s.outputs);
   try {
     b.configure(ctx);
   } catch (const std::exception& e) {

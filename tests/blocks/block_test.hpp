@@ -18,6 +18,12 @@ namespace servoflow::test {
 using testing::BlockHarness;
 
 inline BlockHarness plugin_block(const std::string& name) { return BlockHarness::load(name, {SERVOFLOW_PLUGIN_DIR}); }
+// A hardware block, configured as in a realtime run (they refuse lockstep graphs).
+inline BlockHarness board_block(const std::string& name) {
+  BlockHarness h = plugin_block(name);
+  h.realtime();
+  return h;
+}
 
 // A message for `port` with the given values on the first entries of `field`.
 template <class V> void fill(V& v, std::initializer_list<double> values) {

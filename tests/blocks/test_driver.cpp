@@ -54,7 +54,7 @@ TEST(SerialBoardDriver, QuantisesRefusesAndClampsBeforeTheWire) {
   BoardEmulator emu({"--motors", "2"});
   ASSERT_FALSE(emu.device.empty()) << emu.proc.err();
   {
-  auto h = plugin_block("driver.serial_board");
+  auto h = board_block("driver.serial_board");
   h.configure("{device: " + emu.device + ", channels: 2, min: -0.5, max: 0.5}");
   h.activate();
   const double t0 = wall_s();
@@ -79,7 +79,7 @@ TEST(SerialBoardDriver, QuantisesRefusesAndClampsBeforeTheWire) {
   h.deactivate();
   }  // one driver per device: this one must be gone before the next claims it
 
-  auto c = plugin_block("driver.serial_board");
+  auto c = board_block("driver.serial_board");
   c.configure("{device: " + emu.device + ", channels: 2, min: -0.5, max: 0.5, out_of_range: clamp}");
   c.activate();
   const double t1 = wall_s();
@@ -91,7 +91,7 @@ TEST(SerialBoardDriver, QuantisesRefusesAndClampsBeforeTheWire) {
 }
 
 TEST(SerialBoardDriver, LimitsAreValidatedWithoutHardware) {
-  auto h = plugin_block("driver.serial_board");  // configure opens nothing
+  auto h = board_block("driver.serial_board");  // configure opens nothing
   EXPECT_EQ(h.configure_error("{device: /dev/none, min: 0.1}"),
             "<params>:1:26: error: node 'driver.serial_board': key 'min': expected number in [-1, 0], found 0.1\n");
   EXPECT_NE(h.configure_error("{device: /dev/none, out_of_range: saturate}").find("valid: fault, clamp"),

@@ -99,9 +99,9 @@ TEST(CableEstimator, PublishesTheInitialEstimateBeforeData) {
 TEST(SerialBoardEstimator, CountsFollowTheDrivenMotorsAndGiveTheAngle) {
   BoardEmulator emu({"--motors", "2", "--counts-per-rev", "4096"});
   ASSERT_FALSE(emu.device.empty()) << emu.proc.err();
-  auto drv = plugin_block("driver.serial_board");
+  auto drv = board_block("driver.serial_board");
   drv.configure("{device: " + emu.device + ", channels: 2}");
-  auto est = plugin_block("estimator.serial_board");
+  auto est = board_block("estimator.serial_board");
   est.configure("{device: " + emu.device + ", channels: 2, counts_per_rev: 4096}");
   drv.activate();
   est.activate();

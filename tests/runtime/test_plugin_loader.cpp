@@ -77,7 +77,7 @@ TEST(PluginLoader, UnknownBlockListsTheLibrarysBlocks) {
   std::string e = error_of([&] { r.create("test.sorce"); });
   EXPECT_NE(e.find("unknown block 'test.sorce'"), std::string::npos) << e;
   // The manifest is sorted by name, whatever order the sources register in.
-  EXPECT_NE(e.find("did you mean 'test.source'? valid: test.alloc, test.delay, test.fault, test.gain, test.nan, "
+  EXPECT_NE(e.find("did you mean 'test.source'? valid: test.alloc, test.delay, test.driver, test.fault, test.gain, test.nan, "
                    "test.source, "
                    "test.throw"),
             std::string::npos)

@@ -70,6 +70,9 @@ class BlockHarness {
   // Binds `params_yaml` (a map written as a graph node's `params:`; its errors are located as
   // "<params>:LINE:COL") and runs configure() with the block's period. ${a.b} references resolve
   // into `definitions_file` (a robot file), as in a graph that includes it. Throws HarnessError.
+  // configure() as in a realtime run (ConfigureContext::realtime(); default lockstep): hardware
+  // blocks refuse to be configured in lockstep.
+  BlockHarness& realtime(bool on = true);
   BlockHarness& configure(const std::string& params_yaml = "{}", double period = 1e-3,
                           const std::string& definitions_file = "");
   // The error configure() would throw, or "" when it succeeds (the block is then configured).
