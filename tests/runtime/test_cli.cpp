@@ -40,6 +40,43 @@ TEST(Cli, UsageErrorsExitWith2) {
   EXPECT_EQ(help.wait(), 0);
 }
 
+// Every option's value is checked before anything runs: a usage error (exit 2) naming the
+// option and what it expects, never a silent default or a raw library message.
+TEST(Cli, BadOptionValuesAreUsageErrorsBeforeAnythingRuns) {
+  const fs::path d = temp_dir("options");
+  const std::string missing = (d / "no_such_folder" / "x.png").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  const std::string exp = SERVOFLOW_SOURCE_DIR "/tests/tools/experiments/cosines.yaml";
+  for (const Case& c : std::vector<Case>{
+           {{"tune", kMotorPid, "--loop", "pid", "--duration", "-1"}, "--duration: '-1' is not valid: expected seconds > 0"},
+           {{"tune", kMotorPid, "--loop", "pid", "--duration", "0"}, "expected seconds > 0"},
+           {{"tune", kMotorPid, "--loop", "pid", "--relay-amplitude", "0"}, "--relay-amplitude: '0' is not valid: expected an amplitude > 0"},
+           {{"tune", kMotorPid, "--loop", "pid", "--relay-amplitude", "-0.5"}, "expected an amplitude > 0"},
+           {{"tune", kMotorPid, "--loop", "pid", "--step", "-1"}, "--step: '-1' is not valid: expected a step > 0"},
+           {{"tune", kMotorPid, "--loop", "pid", "--kp-start", "0"}, "--kp-start: '0' is not valid: expected a gain > 0"},
+           {{"tune", kMotorPid, "--loop", "pid", "--kp-start", "nan"}, "expected a gain > 0"},
+           {{"jog", "--channel", "0", "--pwm", "5", "--for", "1e9"}, "--for '1e9': expected a duration > 0 and at most 10 min"},
+           {{"echo", "/motor/command", "-n", "-1"}, "'-1' is not valid: expected a number of samples, a whole number 1.."},
+           {{"echo", "/motor/command", "-n", "0"}, "a whole number 1.."},
+           {{"run", kMotorPid, "--duration", "-2"}, "--duration: '-2' is not valid: expected seconds > 0"},
+           {{"record", "/x", "--out", d.string(), "--duration", "0"}, "expected seconds > 0"},
+           {{"hz", "/x", "--window", "-1"}, "--window: '-1' is not valid"},
+           {{"experiment", exp, "--out", d.string(), "--jobs", "0"}, "--jobs: '0' is not valid: expected a number of runs at a time, a whole number 1..256"},
+           {{"plot", d.string(), "--out", missing}, "the folder '" + (d / "no_such_folder").string() + "' does not exist"},
+           {{"graph", kMotorPid, "--out", missing}, "does not exist (create it first)"},
+       }) {
+    Child child(c.args);
+    const int rc = child.wait();
+    EXPECT_EQ(rc, 2) << c.args[0] << " ... " << c.args.back() << ":\n" << child.err();
+    EXPECT_NE(child.err().find(c.expect), std::string::npos) << "expected '" << c.expect << "' in:\n" << child.err();
+    EXPECT_EQ(child.err().find("1.79769e+308"), std::string::npos) << child.err();
+  }
+  EXPECT_FALSE(fs::exists(d / "no_such_folder"));
+}
+
 TEST(Cli, GraphErrorsExitWith1AndNameTheFile) {
   Child c({"check", SERVOFLOW_SOURCE_DIR "/tests/runtime/graphs/bad/unit_mismatch.yaml"});
   EXPECT_EQ(c.wait(), 1);

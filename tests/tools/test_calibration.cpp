@@ -190,7 +190,7 @@ TEST(Calibration, SweepOnTheSimMotorsGivesBackTheTables) {
   EXPECT_LT(worst_tr_sim, 2.0);  // measured 1.47 % (motor 3 up, whose curve bends most)
   // Against Table 2 itself: the sim motor is not Table 2 by construction (only Table 2's
   // intercept, its breakaway duty, is built in; its start from rest follows from the inertia and
-  // Table 3), so the fit gives back Table 2 only as closely as the motor reproduces it (README).
+  // Table 3), so the fit gives back Table 2 only as closely as the motor reproduces it (docs/results/icasbot.md).
   EXPECT_LT(worst_tr, 20.0);
   EXPECT_LT(sum_tr / 12.0, 7.0);
 }
@@ -232,6 +232,28 @@ TEST(Calibration, FitRejectsBadInput) {
   EXPECT_NE(few.err().find("too few steps: motor "), std::string::npos) << few.err();
   EXPECT_NE(few.err().find("usable step(s), needs "), std::string::npos) << few.err();
   EXPECT_NE(few.err().find("widen the sweep's PWM range"), std::string::npos) << few.err();
+
+  // A folder given twice (also under another spelling) is refused, not counted twice.
+  for (const std::string& again : {light.string(), (light / ".." / light.filename()).string()}) {
+    Child twice({"fit", light.string(), again, heavy.string(), "--out", (out / "t.yaml").string()});
+    EXPECT_EQ(twice.wait(), 2);
+    EXPECT_NE(twice.err().find("fit: the recording " + again + " is given twice"), std::string::npos) << twice.err();
+  }
+  // --compare with a file that is not a robot file: a usage error naming the file, before any fit.
+  for (const auto& [text, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"just a scalar\n", "expected a map holding pwm_tables"},
+           {"- a list\n", "expected a map holding pwm_tables"},
+           {"pwm_tables: 3\n", "expected a map holding pwm_tables.transient"},
+           {"pwm_tables: {transient: [1, 2]}\n", "expected a map holding pwm_tables.transient.up"},
+           {"pwm_tables: {transient: {up: 4}}\n", "pwm_tables.transient.up: expected a list of rows"},
+           {"other: 1\n", "no pwm_tables"}}) {
+    std::ofstream(out / "cmp.yaml") << text;
+    Child cmp({"fit", light.string(), heavy.string(), "--out", (out / "t.yaml").string(), "--compare",
+               (out / "cmp.yaml").string()});
+    EXPECT_EQ(cmp.wait(), 2) << text << cmp.err();
+    EXPECT_NE(cmp.err().find("--compare " + (out / "cmp.yaml").string()), std::string::npos) << cmp.err();
+    EXPECT_NE(cmp.err().find(expect), std::string::npos) << text << cmp.err();
+  }
 
   // Sweep and plant disagreeing on the load.
   const fs::path mismatch = out / "mismatch";

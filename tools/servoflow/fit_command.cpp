@@ -32,6 +32,11 @@ class FitError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// A usage error (exit 2): the command line itself is wrong.
+class FitUsage : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 std::string num(double v, int digits = 6) {
   char b[40];
@@ -263,34 +268,204 @@ std::string row(const pwm_map::PwmPolynomial& p) {
 }
 
 // Tables of a robot file (pwm_tables.<regime>.<dir>: rows [d, e, f, a, b] or [e, f, a, b]).
-std::map<std::string, std::vector<pwm_map::PwmPolynomial>> read_tables(const std::string& file) {
+// "transient.up" -> one row per motor.
+using Tables = std::map<std::string, std::vector<pwm_map::PwmPolynomial>>;
+
+// A robot file's pwm_tables block; every level is checked before it is indexed (a scalar or a
+// list where a map belongs is an error naming the file and line, not a YAML exception).
+Tables read_tables(const std::string& file) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
   } catch (const YAML::Exception& e) {
-    throw FitError(file + ": cannot read: " + e.what());
+    throw FitUsage("--compare " + file + ": cannot read: " + e.what());
   }
-  const YAML::Node t = root["pwm_tables"];
-  if (!t) throw FitError(file + ": no pwm_tables map (graphs/icasbot/robot.yaml's format)");
-  std::map<std::string, std::vector<pwm_map::PwmPolynomial>> out;
+  auto where = [&](const YAML::Node& n) { return file + ":" + std::to_string(n.Mark().line + 1); };
+  auto map_at = [&](const YAML::Node& parent, const std::string& key, const std::string& path) {
+    if (!parent.IsMap()) throw FitUsage("--compare " + where(parent) + ": expected a map holding " + path);
+    const YAML::Node n = parent[key];
+    if (!n) throw FitUsage("--compare " + file + ": no " + path + " (graphs/icasbot/robot.yaml's format)");
+    return n;
+  };
+  const YAML::Node t = map_at(root, "pwm_tables", "pwm_tables");
+  Tables out;
   for (const char* regime : {"transient", "steady_state"})
     for (const char* dir : {"up", "down"}) {
-      const YAML::Node rows = t[regime] ? t[regime][dir] : undefined();
-      if (!rows || !rows.IsSequence()) throw FitError(file + ": pwm_tables." + regime + "." + dir + ": expected a list of rows");
+      const std::string path = std::string("pwm_tables.") + regime + "." + dir;
+      const YAML::Node rows = map_at(map_at(t, regime, std::string("pwm_tables.") + regime), dir, path);
+      if (!rows.IsSequence()) throw FitUsage("--compare " + where(rows) + ": " + path + ": expected a list of rows");
       for (const auto& r : rows) {
         std::vector<double> v;
         try {
           v = r.as<std::vector<double>>();
         } catch (const YAML::Exception&) {
-          throw FitError(file + ":" + std::to_string(r.Mark().line + 1) + ": expected a row of numbers [d, e, f, a, b]");
+          throw FitUsage("--compare " + where(r) + ": expected a row of numbers [d, e, f, a, b]");
         }
         if (v.size() == 4) v.insert(v.begin(), 0.0);
-        if (v.size() != 5)
-          throw FitError(file + ":" + std::to_string(r.Mark().line + 1) + ": expected [d, e, f, a, b] or [e, f, a, b]");
+        if (v.size() != 5) throw FitUsage("--compare " + where(r) + ": expected [d, e, f, a, b] or [e, f, a, b]");
         out[std::string(regime) + "." + dir].push_back({v[0], v[1], v[2], v[3], v[4]});
       }
     }
   return out;
+}
+
+using Loads = std::map<double, std::vector<std::string>>;  // tau -> the runs recorded at it
+
+void write_steps_csv(const FitOptions& o, const std::vector<pwm_map::CalibrationPoint>& points) {
+  if (o.steps_csv.empty()) return;
+{
+    std::ofstream f(o.steps_csv);
+    if (!f) throw FitError(o.steps_csv + ": cannot write");
+    f << "run,motor,torque_Nm,duty,direction,start_s,end_s,transient_rpm,steady_rpm,settle_change_rpm\n";
+    for (const auto& p : points)
+      f << p.source << "," << p.channel + 1 << "," << num(p.torque, 8) << "," << num(p.speeds.duty, 8) << ","
+        << (p.speeds.direction > 0 ? "up" : "down") << "," << num(p.speeds.start, 10) << "," << num(p.speeds.end, 10) << ","
+        << num(p.speeds.transient_speed * pwm_map::kRadPerSecToRpm, 8) << ","
+        << num(p.speeds.steady_speed * pwm_map::kRadPerSecToRpm, 8) << ","
+        << num(p.speeds.settle_change * pwm_map::kRadPerSecToRpm, 6) << "\n";
+  }
+}
+
+void print_summary(const FitOptions& o, const std::vector<RunInfo>& runs, const Loads& loads, const Notes& notes) {
+  std::printf("servoflow fit: %zu run(s), %zu loads:", runs.size(), loads.size());
+  for (const auto& kv : loads) std::printf(" %s N*m (%zu run%s)", num(kv.first, 4).c_str(), kv.second.size(), kv.second.size() > 1 ? "s" : "");
+  std::printf("; %zu steps measured", notes.steps);
+  if (notes.truncated) std::printf(", %zu cut off by the end of a run", notes.truncated);
+  if (notes.not_at_rest) std::printf(", %zu skipped (drum moving before the start)", notes.not_at_rest);
+  std::printf("\n  transient = mean speed over the first %s s of a step, steady state = over its last %s s; kept %s-%s rpm\n",
+              num(o.transient).c_str(), num(o.steady_window).c_str(), num(o.min_rpm).c_str(), num(o.max_rpm).c_str());
+  if (notes.unsettled)
+    std::fprintf(stderr, "warning: %zu steps were still accelerating in the steady-state window (the halves differ by > 2 counts); "
+                 "lengthen step_duration%s\n", notes.unsettled, notes.unsettled_examples.c_str());
+  if (loads.size() < 2) {
+    std::string where;
+    for (const auto& r : runs) where += " " + r.dir;
+    throw FitError("the recordings hold one load only (tau = " + num(loads.begin()->first, 4) + " N*m:" + where +
+                   "); Eqs. (16)-(17) need two: record the sweep at 200 g and 460 g (calibrate_both_loads.yaml)");
+  }
+
+}
+
+std::vector<FittedEquation> fit_equations(const FitOptions& o, const std::vector<pwm_map::CalibrationPoint>& points,
+                                          const Loads& loads, int channels) {
+  pwm_map::SweepSelection sel;
+  sel.max_speed_rpm = o.max_rpm;
+  sel.min_speed_rpm = o.min_rpm;
+  std::vector<FittedEquation> eqs;
+  for (PwmRegime regime : {PwmRegime::kTransient, PwmRegime::kSteadyState})
+    for (Direction dir : {Direction::kUp, Direction::kDown})
+      for (int c = 0; c < channels; ++c) {
+        FittedEquation e;
+        e.channel = c;
+        e.direction = dir;
+        e.regime = regime;
+        pwm_map::SelectedSweeps s;
+        try {
+          s = pwm_map::select_sweeps(points, c, dir, regime, sel);
+        } catch (const std::invalid_argument& ex) {
+          throw FitError(ex.what());
+        }
+        const int degree = regime == PwmRegime::kTransient ? 2 : 3;
+        const std::size_t need = static_cast<std::size_t>(o.min_points > 0 ? o.min_points : degree + 1);
+        const std::string what = "motor " + std::to_string(c + 1) + " " + to_string(dir) + " " + regime_name(regime);
+        for (const auto& kv : loads) {
+          std::size_t have = 0;
+          for (const auto& sw : s.sweeps)
+            if (sw.torque == kv.first) have = sw.samples.size();
+          if (have < need)
+            throw FitError("too few steps: " + what + " at " + num(kv.first, 4) + " N*m has " + std::to_string(have) +
+                           " usable step(s), needs " + std::to_string(need) + " (" + std::to_string(s.skipped_still) +
+                           " did not start, " + std::to_string(s.skipped_fast) + " beyond " + num(o.max_rpm) +
+                           " rpm over both loads); widen the sweep's PWM range or lower its increment");
+        }
+        pwm_map::TableFitOptions fo;
+        fo.speed_degree = degree;
+        try {
+          e.fit = pwm_map::fit_pwm_equation(s.sweeps, fo);
+        } catch (const std::invalid_argument& ex) {
+          throw FitError(what + ": " + ex.what());
+        }
+        e.skipped_still = s.skipped_still;
+        e.skipped_fast = s.skipped_fast;
+        eqs.push_back(e);
+      }
+
+  return eqs;
+}
+
+void print_fits(const std::vector<FittedEquation>& eqs) {
+  std::printf("\n%-5s %-4s %-12s %11s %11s %10s %9s %8s %9s %12s %9s  %s\n", "motor", "dir", "regime", "d", "e", "f", "a",
+              "b", "R^2", "max res [%]", "rms [%]", "points per load");
+  for (const auto& e : eqs) {
+    std::string per;
+    for (const auto& l : e.fit.per_load) per += (per.empty() ? "" : " + ") + std::to_string(l.count);
+    const auto& q = e.fit.equation;
+    std::printf("%-5d %-4s %-12s %11.4e %11.4e %10.5f %9.3f %8.4f %9.6f %12.4f %9.4f  %s\n", e.channel + 1, to_string(e.direction),
+                regime_name(e.regime), q.d, q.e, q.f, q.a, q.b, e.fit.r_squared, e.fit.max_abs_residual, e.fit.rms_residual,
+                per.c_str());
+  }
+
+}
+
+void write_tables(const FitOptions& o, const std::vector<RunInfo>& runs, const std::vector<FittedEquation>& eqs) {
+  // The tables file.
+  std::ostringstream y;
+  y << "# PWM tables fitted by `servoflow fit` (Eqs. 14-17 of Korayem et al.) from\n";
+  for (const auto& r : runs) y << "#   " << r.dir << "  (" << num(r.mass, 4) << " kg, tau = " << num(r.torque, 5) << " N*m)\n";
+  y << "# transient: mean speed over the first " << num(o.transient) << " s of each step from rest (quadratic, d = 0);\n"
+    << "# steady state: mean speed over the last " << num(o.steady_window) << " s (cubic); steps " << num(o.min_rpm)
+    << "-" << num(o.max_rpm) << " rpm.\n"
+    << "# Rows [d, e, f, a, b]: PWM[%] = d n^3 + e n^2 + f n + a tau + b, n in rpm, tau in N*m. Drop-in for the\n"
+    << "# pwm_tables block of graphs/icasbot/robot.yaml (the anchors are the ones its `motors` map uses).\n"
+    << "pwm_tables:\n";
+  for (PwmRegime regime : {PwmRegime::kTransient, PwmRegime::kSteadyState}) {
+    y << "  " << regime_name(regime) << ": " << (regime == PwmRegime::kTransient ? "&table2" : "&table3") << "\n";
+    for (Direction dir : {Direction::kUp, Direction::kDown}) {
+      y << "    " << to_string(dir) << ":\n";
+      for (const auto& e : eqs)
+        if (e.regime == regime && e.direction == dir) {
+          std::size_t n = 0;
+          for (const auto& l : e.fit.per_load) n += l.count;
+          y << "      - " << row(e.fit.equation) << "   # motor " << e.channel + 1 << ": R^2 " << num(e.fit.r_squared, 6)
+            << ", max residual " << num(e.fit.max_abs_residual, 3) << " %, " << n << " points\n";
+        }
+    }
+  }
+  {
+    std::ofstream f(o.out);
+    if (!f) throw FitError(o.out + ": cannot write");
+    f << y.str();
+    if (!f) throw FitError(o.out + ": write failed");
+  }
+  std::printf("\nwrote %s\n", o.out.c_str());
+
+}
+
+void print_comparison(const FitOptions& o, const Tables& ref, const std::vector<FittedEquation>& eqs, const Loads& loads,
+                      int channels) {
+  std::printf("\nagainst %s: max |PWM_fit - PWM_table| [%% PWM] on n = 5, 10, ..., %s rpm at tau =", o.compare.c_str(),
+              num(o.max_rpm).c_str());
+  for (const auto& kv : loads) std::printf(" %s", num(kv.first, 4).c_str());
+  std::printf(" N*m\n%-5s %-4s %-12s %12s %10s\n", "motor", "dir", "regime", "max |dPWM|", "at n rpm");
+  double worst[2] = {0.0, 0.0};
+  for (const auto& e : eqs) {
+    const auto& rows = ref.at(std::string(regime_name(e.regime)) + "." + to_string(e.direction));
+    if (static_cast<std::size_t>(e.channel) >= rows.size())
+      throw FitError(o.compare + ": pwm_tables has " + std::to_string(rows.size()) + " motors, the fit " + std::to_string(channels));
+    const auto& t = rows[static_cast<std::size_t>(e.channel)];
+    double m = 0.0, at = 0.0;
+    for (double n = 5.0; n <= o.max_rpm + 1e-9; n += 5.0)
+      for (const auto& kv : loads) {
+        const double d = std::abs(e.fit.equation(n, kv.first) - t(n, kv.first));
+        if (d > m) {
+          m = d;
+          at = n;
+        }
+      }
+    worst[e.regime == PwmRegime::kTransient ? 0 : 1] = std::max(worst[e.regime == PwmRegime::kTransient ? 0 : 1], m);
+    std::printf("%-5d %-4s %-12s %12.4f %10s\n", e.channel + 1, to_string(e.direction), regime_name(e.regime), m, num(at).c_str());
+  }
+  std::printf("worst: transient %.4f %% PWM, steady state %.4f %% PWM\n", worst[0], worst[1]);
 }
 
 }  // namespace
@@ -323,11 +498,26 @@ CLI::App* add_fit_command(CLI::App& app, FitOptions& o) {
   return c;
 }
 
+// Refusals before any recording is read: a folder named twice would count its runs twice.
+std::vector<std::string> distinct_run_dirs(const FitOptions& o) {
+  std::vector<std::string> out;
+  std::map<std::string, std::string> seen;  // canonical -> as given
+  for (const auto& d : o.dirs)
+    for (const auto& r : run_dirs(d)) {
+      std::error_code ec;
+      const std::string key = fs::weakly_canonical(r, ec).string();
+      auto [it, fresh] = seen.emplace(ec ? r : key, d);
+      if (!fresh) throw FitUsage("the recording " + r + " is given twice (under " + it->second + " and " + d + ")");
+      out.push_back(r);
+    }
+  return out;
+}
+
 int run_fit(const FitOptions& o) {
   try {
+    const Tables ref = o.compare.empty() ? Tables{} : read_tables(o.compare);
     std::vector<RunInfo> runs;
-    for (const auto& d : o.dirs)
-      for (const auto& r : run_dirs(d)) runs.push_back(read_run(r, o));
+    for (const auto& r : distinct_run_dirs(o)) runs.push_back(read_run(r, o));
     const int channels = runs.front().channels;
     for (const auto& r : runs)
       if (r.channels != channels)
@@ -340,145 +530,16 @@ int run_fit(const FitOptions& o) {
       measure_run(r, o, points, notes);
       loads[r.torque].push_back(r.dir);
     }
-    if (!o.steps_csv.empty()) {
-      std::ofstream f(o.steps_csv);
-      if (!f) throw FitError(o.steps_csv + ": cannot write");
-      f << "run,motor,torque_Nm,duty,direction,start_s,end_s,transient_rpm,steady_rpm,settle_change_rpm\n";
-      for (const auto& p : points)
-        f << p.source << "," << p.channel + 1 << "," << num(p.torque, 8) << "," << num(p.speeds.duty, 8) << ","
-          << (p.speeds.direction > 0 ? "up" : "down") << "," << num(p.speeds.start, 10) << "," << num(p.speeds.end, 10) << ","
-          << num(p.speeds.transient_speed * pwm_map::kRadPerSecToRpm, 8) << ","
-          << num(p.speeds.steady_speed * pwm_map::kRadPerSecToRpm, 8) << ","
-          << num(p.speeds.settle_change * pwm_map::kRadPerSecToRpm, 6) << "\n";
-    }
-    std::printf("servoflow fit: %zu run(s), %zu loads:", runs.size(), loads.size());
-    for (const auto& kv : loads) std::printf(" %s N*m (%zu run%s)", num(kv.first, 4).c_str(), kv.second.size(), kv.second.size() > 1 ? "s" : "");
-    std::printf("; %zu steps measured", notes.steps);
-    if (notes.truncated) std::printf(", %zu cut off by the end of a run", notes.truncated);
-    if (notes.not_at_rest) std::printf(", %zu skipped (drum moving before the start)", notes.not_at_rest);
-    std::printf("\n  transient = mean speed over the first %s s of a step, steady state = over its last %s s; kept %s-%s rpm\n",
-                num(o.transient).c_str(), num(o.steady_window).c_str(), num(o.min_rpm).c_str(), num(o.max_rpm).c_str());
-    if (notes.unsettled)
-      std::fprintf(stderr, "warning: %zu steps were still accelerating in the steady-state window (the halves differ by > 2 counts); "
-                   "lengthen step_duration%s\n", notes.unsettled, notes.unsettled_examples.c_str());
-    if (loads.size() < 2) {
-      std::string where;
-      for (const auto& r : runs) where += " " + r.dir;
-      throw FitError("the recordings hold one load only (tau = " + num(loads.begin()->first, 4) + " N*m:" + where +
-                     "); Eqs. (16)-(17) need two: record the sweep at 200 g and 460 g (calibrate_both_loads.yaml)");
-    }
-
-    pwm_map::SweepSelection sel;
-    sel.max_speed_rpm = o.max_rpm;
-    sel.min_speed_rpm = o.min_rpm;
-    std::vector<FittedEquation> eqs;
-    for (PwmRegime regime : {PwmRegime::kTransient, PwmRegime::kSteadyState})
-      for (Direction dir : {Direction::kUp, Direction::kDown})
-        for (int c = 0; c < channels; ++c) {
-          FittedEquation e;
-          e.channel = c;
-          e.direction = dir;
-          e.regime = regime;
-          pwm_map::SelectedSweeps s;
-          try {
-            s = pwm_map::select_sweeps(points, c, dir, regime, sel);
-          } catch (const std::invalid_argument& ex) {
-            throw FitError(ex.what());
-          }
-          const int degree = regime == PwmRegime::kTransient ? 2 : 3;
-          const std::size_t need = static_cast<std::size_t>(o.min_points > 0 ? o.min_points : degree + 1);
-          const std::string what = "motor " + std::to_string(c + 1) + " " + to_string(dir) + " " + regime_name(regime);
-          for (const auto& kv : loads) {
-            std::size_t have = 0;
-            for (const auto& sw : s.sweeps)
-              if (sw.torque == kv.first) have = sw.samples.size();
-            if (have < need)
-              throw FitError("too few steps: " + what + " at " + num(kv.first, 4) + " N*m has " + std::to_string(have) +
-                             " usable step(s), needs " + std::to_string(need) + " (" + std::to_string(s.skipped_still) +
-                             " did not start, " + std::to_string(s.skipped_fast) + " beyond " + num(o.max_rpm) +
-                             " rpm over both loads); widen the sweep's PWM range or lower its increment");
-          }
-          pwm_map::TableFitOptions fo;
-          fo.speed_degree = degree;
-          try {
-            e.fit = pwm_map::fit_pwm_equation(s.sweeps, fo);
-          } catch (const std::invalid_argument& ex) {
-            throw FitError(what + ": " + ex.what());
-          }
-          e.skipped_still = s.skipped_still;
-          e.skipped_fast = s.skipped_fast;
-          eqs.push_back(e);
-        }
-
-    std::printf("\n%-5s %-4s %-12s %11s %11s %10s %9s %8s %9s %12s %9s  %s\n", "motor", "dir", "regime", "d", "e", "f", "a",
-                "b", "R^2", "max res [%]", "rms [%]", "points per load");
-    for (const auto& e : eqs) {
-      std::string per;
-      for (const auto& l : e.fit.per_load) per += (per.empty() ? "" : " + ") + std::to_string(l.count);
-      const auto& q = e.fit.equation;
-      std::printf("%-5d %-4s %-12s %11.4e %11.4e %10.5f %9.3f %8.4f %9.6f %12.4f %9.4f  %s\n", e.channel + 1, to_string(e.direction),
-                  regime_name(e.regime), q.d, q.e, q.f, q.a, q.b, e.fit.r_squared, e.fit.max_abs_residual, e.fit.rms_residual,
-                  per.c_str());
-    }
-
-    // The tables file.
-    std::ostringstream y;
-    y << "# PWM tables fitted by `servoflow fit` (Eqs. 14-17 of Korayem et al.) from\n";
-    for (const auto& r : runs) y << "#   " << r.dir << "  (" << num(r.mass, 4) << " kg, tau = " << num(r.torque, 5) << " N*m)\n";
-    y << "# transient: mean speed over the first " << num(o.transient) << " s of each step from rest (quadratic, d = 0);\n"
-      << "# steady state: mean speed over the last " << num(o.steady_window) << " s (cubic); steps " << num(o.min_rpm)
-      << "-" << num(o.max_rpm) << " rpm.\n"
-      << "# Rows [d, e, f, a, b]: PWM[%] = d n^3 + e n^2 + f n + a tau + b, n in rpm, tau in N*m. Drop-in for the\n"
-      << "# pwm_tables block of graphs/icasbot/robot.yaml (the anchors are the ones its `motors` map uses).\n"
-      << "pwm_tables:\n";
-    for (PwmRegime regime : {PwmRegime::kTransient, PwmRegime::kSteadyState}) {
-      y << "  " << regime_name(regime) << ": " << (regime == PwmRegime::kTransient ? "&table2" : "&table3") << "\n";
-      for (Direction dir : {Direction::kUp, Direction::kDown}) {
-        y << "    " << to_string(dir) << ":\n";
-        for (const auto& e : eqs)
-          if (e.regime == regime && e.direction == dir) {
-            std::size_t n = 0;
-            for (const auto& l : e.fit.per_load) n += l.count;
-            y << "      - " << row(e.fit.equation) << "   # motor " << e.channel + 1 << ": R^2 " << num(e.fit.r_squared, 6)
-              << ", max residual " << num(e.fit.max_abs_residual, 3) << " %, " << n << " points\n";
-          }
-      }
-    }
-    {
-      std::ofstream f(o.out);
-      if (!f) throw FitError(o.out + ": cannot write");
-      f << y.str();
-      if (!f) throw FitError(o.out + ": write failed");
-    }
-    std::printf("\nwrote %s\n", o.out.c_str());
-
-    if (!o.compare.empty()) {
-      const auto ref = read_tables(o.compare);
-      std::printf("\nagainst %s: max |PWM_fit - PWM_table| [%% PWM] on n = 5, 10, ..., %s rpm at tau =", o.compare.c_str(),
-                  num(o.max_rpm).c_str());
-      for (const auto& kv : loads) std::printf(" %s", num(kv.first, 4).c_str());
-      std::printf(" N*m\n%-5s %-4s %-12s %12s %10s\n", "motor", "dir", "regime", "max |dPWM|", "at n rpm");
-      double worst[2] = {0.0, 0.0};
-      for (const auto& e : eqs) {
-        const auto& rows = ref.at(std::string(regime_name(e.regime)) + "." + to_string(e.direction));
-        if (static_cast<std::size_t>(e.channel) >= rows.size())
-          throw FitError(o.compare + ": pwm_tables has " + std::to_string(rows.size()) + " motors, the fit " + std::to_string(channels));
-        const auto& t = rows[static_cast<std::size_t>(e.channel)];
-        double m = 0.0, at = 0.0;
-        for (double n = 5.0; n <= o.max_rpm + 1e-9; n += 5.0)
-          for (const auto& kv : loads) {
-            const double d = std::abs(e.fit.equation(n, kv.first) - t(n, kv.first));
-            if (d > m) {
-              m = d;
-              at = n;
-            }
-          }
-        worst[e.regime == PwmRegime::kTransient ? 0 : 1] = std::max(worst[e.regime == PwmRegime::kTransient ? 0 : 1], m);
-        std::printf("%-5d %-4s %-12s %12.4f %10s\n", e.channel + 1, to_string(e.direction), regime_name(e.regime), m, num(at).c_str());
-      }
-      std::printf("worst: transient %.4f %% PWM, steady state %.4f %% PWM\n", worst[0], worst[1]);
-    }
+    write_steps_csv(o, points);
+    print_summary(o, runs, loads, notes);
+    const std::vector<FittedEquation> eqs = fit_equations(o, points, loads, channels);
+    print_fits(eqs);
+    write_tables(o, runs, eqs);
+    if (!o.compare.empty()) print_comparison(o, ref, eqs, loads, channels);
     return kExitOk;
+  } catch (const FitUsage& e) {
+    std::fprintf(stderr, "fit: %s\n", e.what());
+    return kExitUsage;
   } catch (const FitError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitError;

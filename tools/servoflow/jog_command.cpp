@@ -2,7 +2,7 @@
 
 #include "jog_command.hpp"
 
-#include "domain_option.hpp"
+#include "cli_checks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +14,8 @@ namespace servoflow::tools {
 namespace {
 
 namespace fs = std::filesystem;
+// A jog is a hand-held test of one motor: longer than this is a typo (1e9 was accepted once).
+constexpr double kLongestJog = 600.0;
 
 std::string default_graph() {
   const std::string local = "graphs/examples/jog.yaml";
@@ -97,8 +99,9 @@ RunReport run_jog(const JogOptions& o, const std::string& command_line, bool& re
   };
   const std::string graph = o.graph.empty() ? default_graph() : o.graph;
   double window = 0;
-  if (!parse_seconds(o.for_text, window) || !(window > 0))
-    return refuse("--for '" + o.for_text + "': expected a duration > 0 such as 2s, 500ms or 1.5 (seconds)");
+  if (!parse_seconds(o.for_text, window) || !(window > 0) || window > kLongestJog)
+    return refuse("--for '" + o.for_text + "': expected a duration > 0 and at most 10 min, such as 2s, 500ms or 1.5 " +
+                  "(seconds)");
   if (!std::isfinite(o.pwm_percent)) return refuse("--pwm must be a finite number of percent");
 
   GraphOptions g;

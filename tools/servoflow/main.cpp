@@ -10,7 +10,7 @@
 #include <string>
 
 #include "board_emu.hpp"
-#include "domain_option.hpp"
+#include "cli_checks.hpp"
 #include "experiment_runner.hpp"
 #include "fit_command.hpp"
 #include "jog_command.hpp"
@@ -30,6 +30,10 @@ void add_graph_options(CLI::App* cmd, servoflow::GraphOptions& o) {
 }
 
 using servoflow::tools::domain_range;
+using servoflow::tools::in_existing_folder;
+using servoflow::tools::non_negative;
+using servoflow::tools::positive;
+using servoflow::tools::whole_in;
 
 void print_report(const servoflow::RunReport& r, bool realtime) {
   double rtf = r.wall_s > 0 ? r.simulated_s / r.wall_s : 0;
@@ -57,8 +61,10 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("servoflow"));
   spdlog::set_pattern("%^[%l]%$ %v");
 
+  // Named here, not from argv[0], so that --help reads the same from any path (docs/cli.md).
   CLI::App app{"servoflow: component dataflow for model-based motor control.\n"
-               "Blocks are plugins, edges are Fast DDS topics, graphs are YAML files."};
+               "Blocks are plugins, edges are Fast DDS topics, graphs are YAML files.",
+               "servoflow"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every command");
   std::string log_level = "info";
@@ -72,7 +78,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--record,-r", run.record_dir, "write one CSV per topic and run.yaml into this folder");
   run_cmd->add_option("--record-topic", run.record_topics, "record only these topics (repeatable)");
   run_cmd->add_option("--mode", run.mode, "override clock.mode")->check(CLI::IsMember({"lockstep", "realtime"}));
-  run_cmd->add_option("--duration", run.duration_s, "override clock.duration, seconds");
+  run_cmd->add_option("--duration", run.duration_s, "override clock.duration, seconds")->check(positive("seconds"));
   run_cmd->add_option("--domain", run.domain, "DDS domain id 0..232 (default: the graph's, else 0)")
       ->check(domain_range());
   run_cmd->add_option("--discovery-server", run.discovery_servers,
@@ -86,7 +92,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--fifo", run.realtime_fifo, "realtime: SCHED_FIFO priority 80 for the executor thread");
   run_cmd->add_flag("--mlock", run.lock_memory, "realtime: lock all memory (mlockall)");
   run_cmd->add_option("--cpu", run.cpu, "pin to this CPU: realtime, the executor thread; lockstep, the whole process "
-                                        "(processes of one graph on one host: give them the same CPU)");
+                                        "(processes of one graph on one host: give them the same CPU)")
+      ->check(whole_in(0, 1023, "a CPU number"));
 
   servoflow::GraphOptions check;
   auto* check_cmd = app.add_subcommand("check", "load and validate a graph without running it");
@@ -102,7 +109,7 @@ int main(int argc, char** argv) {
   auto* graph_cmd = app.add_subcommand("graph", "print a graph's nodes and topics");
   add_graph_options(graph_cmd, dot);
   graph_cmd->add_flag("--dot", dot_flag, "Graphviz output (the default and only format)");
-  graph_cmd->add_option("--out,-o", dot_out, "write to this file instead of stdout");
+  graph_cmd->add_option("--out,-o", dot_out, "write to this file instead of stdout")->check(in_existing_folder());
 
   // Monitoring: any graph on the domain, from another terminal or host.
   auto add_domain = [](CLI::App* cmd, servoflow::MonitorOptions& o) {
@@ -111,7 +118,7 @@ int main(int argc, char** argv) {
         ->allow_extra_args(false);
     cmd->add_option("--security", o.security_dir, "join a secured graph with the observer identity of this folder "
                                                   "(servoflow security init)");
-    cmd->add_option("--discovery", o.discovery_s, "seconds to wait for discovery");
+    cmd->add_option("--discovery", o.discovery_s, "seconds to wait for discovery")->check(positive("seconds"));
     cmd->add_option("--nice", o.nice, "run at this nice value, so the graph's loop gets the CPU first")
         ->check(CLI::Range(0, 19));
   };
@@ -119,13 +126,14 @@ int main(int argc, char** argv) {
   double measure_s = 1.0;
   auto* topics_cmd = app.add_subcommand("topics", "list the servoflow topics on a domain: type, writers, readers, rate");
   add_domain(topics_cmd, topics);
-  topics_cmd->add_option("--measure", measure_s, "seconds over which rates are measured");
+  topics_cmd->add_option("--measure", measure_s, "seconds over which rates are measured")->check(positive("seconds"));
 
   servoflow::EchoOptions echo;
   auto* echo_cmd = app.add_subcommand("echo", "print samples of a topic (type found by discovery)");
   add_domain(echo_cmd, echo);
   echo_cmd->add_option("topic", echo.topic, "topic, e.g. /motor/plant_state")->required();
-  echo_cmd->add_option("-n,--count", echo.count, "stop after N samples");
+  echo_cmd->add_option("-n,--count", echo.count, "stop after N samples (default: until Ctrl-C)")
+      ->check(whole_in(1, 1000000000, "a number of samples"));
   echo_cmd->add_option("--field,-f", echo.field, "print only 't value' of one field, e.g. position.1");
   echo_cmd->add_flag("--json", echo.json, "JSON lines");
 
@@ -133,7 +141,7 @@ int main(int argc, char** argv) {
   auto* hz_cmd = app.add_subcommand("hz", "rate, period, jitter and latency of a topic");
   add_domain(hz_cmd, hz);
   hz_cmd->add_option("topic", hz.topic, "topic")->required();
-  hz_cmd->add_option("--window,-w", hz.window_s, "seconds per report");
+  hz_cmd->add_option("--window,-w", hz.window_s, "seconds per report")->check(positive("seconds"));
   hz_cmd->add_flag("--repeat", hz.repeat, "keep reporting every window until Ctrl-C");
 
   servoflow::RecordOptions rec;
@@ -142,15 +150,17 @@ int main(int argc, char** argv) {
   record_cmd->add_option("topics", rec.topics, "topics to record");
   record_cmd->add_flag("--all,-a", rec.all, "every servoflow topic with a writer");
   record_cmd->add_option("--out,-o", rec.out_dir, "output folder")->required();
-  record_cmd->add_option("--duration", rec.duration_s, "stop after this many seconds (default: Ctrl-C)");
+  record_cmd->add_option("--duration", rec.duration_s, "stop after this many seconds (default: Ctrl-C)")
+      ->check(positive("seconds"));
 
   servoflow::ExperimentOptions exp;
   auto* exp_cmd = app.add_subcommand(
       "experiment", "run every run of an experiment file, compute its metrics, write summary.csv, summary.md and plots");
-  exp_cmd->add_option("file", exp.file, "experiment YAML file (README: Experiments)")->required()->check(CLI::ExistingFile);
+  exp_cmd->add_option("file", exp.file, "experiment YAML file (docs/experiments.md)")->required()->check(CLI::ExistingFile);
   exp_cmd->add_option("--out,-o", exp.out_dir, "output folder: runs/<run>/ recordings, summary.csv, summary.md, <plot>.png")
       ->required();
-  exp_cmd->add_option("--jobs,-j", exp.jobs, "runs at a time (default: the number of cores)")->check(CLI::PositiveNumber);
+  exp_cmd->add_option("--jobs,-j", exp.jobs, "runs at a time (default: the number of cores)")
+      ->check(whole_in(1, 256, "a number of runs at a time"));
   exp_cmd->add_option("--domain", exp.domain, "first DDS domain id; concurrent runs use domain .. domain+jobs-1 (default 0)")
       ->check(domain_range());
   // One value per flag, so `--set a=1 FILE` does not take FILE for a second override.
@@ -166,7 +176,7 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("dirs", plot.dirs, "recording folder(s); with several, one line per folder, named after it")
       ->required()
       ->check(CLI::ExistingDirectory);
-  plot_cmd->add_option("--out,-o", plot.out, "output file, .png or .svg")->required();
+  plot_cmd->add_option("--out,-o", plot.out, "output file, .png or .svg")->required()->check(in_existing_folder());
   plot_cmd->add_option("--topics,-t", plot.topics, "topics to plot (default: every recorded topic)");
   plot_cmd->add_option("--fields,-f", plot.fields, "fields to plot, e.g. position.0 value.1 (default: all)");
   plot_cmd->add_option("--xy", plot.xy, "x_field,y_field: a path plot (e.g. pose.0,pose.2 for x-z) instead of time plots");
@@ -175,8 +185,8 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--title", plot.title, "plot title (default: the topics)");
   plot_cmd->add_option("--ylabel", plot.ylabel, "y axis text (default: the fields)");
   plot_cmd->add_option("--unit", plot.unit, "unit of the plotted values, shown on the axis as [unit]");
-  plot_cmd->add_option("--from", plot.from, "start of the time window, s");
-  plot_cmd->add_option("--to", plot.to, "end of the time window, s");
+  plot_cmd->add_option("--from", plot.from, "start of the time window, s")->check(non_negative("seconds"));
+  plot_cmd->add_option("--to", plot.to, "end of the time window, s")->check(positive("seconds"));
   servoflow::tools::FitOptions fit;
   auto* fit_cmd = servoflow::tools::add_fit_command(app, fit);
 
@@ -199,26 +209,33 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   tune_cmd->add_option("--method,-m", tune.method, "ultimate | relay | reaction | all")
       ->check(CLI::IsMember({"ultimate", "relay", "reaction", "all"}));
-  tune_cmd->add_option("--channel,-c", tune.channel, "channel analysed (0-based)")->check(CLI::NonNegativeNumber);
+  tune_cmd->add_option("--channel,-c", tune.channel, "channel analysed (0-based)")->check(whole_in(0, 1023, "a channel"));
   tune_cmd->add_option("--out,-o", tune.out_dir, "write tune.md, plots and every run's recording here");
   tune_cmd->add_option("--domain", tune.domain, "DDS domain id of the runs (default: the graph's)")->check(domain_range());
-  tune_cmd->add_option("--duration", tune.duration_s, "seconds per closed-loop run (default: clock.duration)");
-  tune_cmd->add_option("--reaction-duration", tune.reaction_duration_s, "seconds of the open-loop run (default: --duration)");
-  tune_cmd->add_option("--from", tune.from_s, "oscillations are analysed from this time on, s");
-  tune_cmd->add_option("--kp-start", tune.kp_start, "first kp of the search (default: the node's kp)");
-  tune_cmd->add_option("--kp-min", tune.kp_min, "lowest kp tried (default: start / 1000)");
-  tune_cmd->add_option("--kp-max", tune.kp_max, "highest kp tried (default: start * 1000)");
+  tune_cmd->add_option("--duration", tune.duration_s, "seconds per closed-loop run (default: clock.duration)")
+      ->check(positive("seconds"));
+  tune_cmd->add_option("--reaction-duration", tune.reaction_duration_s, "seconds of the open-loop run (default: --duration)")
+      ->check(positive("seconds"));
+  tune_cmd->add_option("--from", tune.from_s, "oscillations are analysed from this time on, s")->check(non_negative("seconds"));
+  tune_cmd->add_option("--kp-start", tune.kp_start, "first kp of the search (default: the node's kp)")->check(positive("a gain"));
+  tune_cmd->add_option("--kp-min", tune.kp_min, "lowest kp tried (default: start / 1000)")->check(positive("a gain"));
+  tune_cmd->add_option("--kp-max", tune.kp_max, "highest kp tried (default: start * 1000)")->check(positive("a gain"));
   tune_cmd->add_option("--min-amplitude", tune.min_amplitude,
-                       "error oscillations smaller than this (input unit) count as noise (default: 5 quanta of the measured signal)");
+                       "error oscillations smaller than this (input unit) count as noise (default: 5 quanta of the measured signal)")
+      ->check(positive("an amplitude"));
   tune_cmd->add_option("--tolerance", tune.tolerance, "stop bisecting when kp_unstable / kp_stable - 1 <= this")
-      ->check(CLI::PositiveNumber);
-  tune_cmd->add_option("--max-runs", tune.max_runs, "most runs of the kp search")->check(CLI::PositiveNumber);
+      ->check(positive("a ratio"));
+  tune_cmd->add_option("--max-runs", tune.max_runs, "most runs of the kp search")->check(whole_in(1, 10000, "a number of runs"));
   tune_cmd->add_option("--relay-amplitude", tune.relay_amplitude,
-                       "relay half-swing d, output unit (default: 10 % of the larger output limit)");
-  tune_cmd->add_option("--relay-hysteresis", tune.relay_hysteresis, "relay hysteresis band, input unit (default 0)");
+                       "relay half-swing d, output unit (default: 10 % of the larger output limit)")
+      ->check(positive("an amplitude"));
+  tune_cmd->add_option("--relay-hysteresis", tune.relay_hysteresis, "relay hysteresis band, input unit (default 0)")
+      ->check(non_negative("a band"));
   tune_cmd->add_flag("--relay-all", tune.relay_all, "relay on every channel of the node (default: the analysed channel only)");
-  tune_cmd->add_option("--step", tune.step, "reaction-curve step, output unit (default: 20 % of the larger output limit)");
-  tune_cmd->add_option("--step-time", tune.step_time, "when the step is applied, s (default: 10 % of the run)");
+  tune_cmd->add_option("--step", tune.step, "reaction-curve step, output unit (default: 20 % of the larger output limit)")
+      ->check(positive("a step"));
+  tune_cmd->add_option("--step-time", tune.step_time, "when the step is applied, s (default: 10 % of the run)")
+      ->check(non_negative("seconds"));
   tune_cmd->add_flag("--no-progress", [&](std::int64_t) { tune.progress = false; }, "no progress line");
 
   servoflow::tools::BoardEmuOptions emu;

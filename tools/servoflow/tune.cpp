@@ -591,7 +591,7 @@ std::string report(const Loop& l, const TuneOptions& o, const GraphInfo& g, cons
   }
   if (l.dual)
     s << "(the paper gives no units; servoflow reads Table 4 in the block's pid_units, here " << u_kp
-      << ", interpretation.md)\n";
+      << ", docs/papers.md)\n";
   return s.str();
 }
 
