@@ -14,3 +14,8 @@ foreach(family control driver dynamics estimator kinematics plant pwm_map trajec
   add_dependencies(test_tools servoflow_plugin_${family})
 endforeach()
 gtest_discover_tests(test_tools PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
+
+# docs/cli.md's option reference is generated from --help-all (tools/update_cli_docs.sh); this
+# fails when a verb or option changed and the page was not regenerated.
+add_test(NAME CliDocs.MatchHelpAll COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoflow>)
+set_tests_properties(CliDocs.MatchHelpAll PROPERTIES LABELS tools)
