@@ -4,7 +4,7 @@
 
 namespace servoflow::control {
 
-// The units the paper's Table 4 gains are read in (the paper gives none; interpretation.md:
+// The units the paper's Table 4 gains are read in (the paper gives none; docs/papers.md:
 // fraction per rad is the reading that behaves like the paper).
 enum class PwmGainUnit { kFraction, kPercent };  // output side of every gain
 enum class AngleGainUnit { kRad, kDeg };          // input side of the speed-loop gains

@@ -22,7 +22,7 @@ using kinematics::ZAxis;
 // Rigid platform of a six-cable robot, Eq. (1) of the ICaSbot paper:
 //   D(X) X_ddot + C(X, X_dot) + g(X) = -S_J^T T.
 // mass in kg, inertia: body-frame inertia about the centre of mass (kg m^2), gravity in m/s^2.
-// Defaults are the ICaSbot platform of interpretation.md (1.0269 kg, diag(0.0037, 0.0037, 0.0074)).
+// Defaults are the assumed ICaSbot platform of docs/papers.md (1.0269 kg, diag(0.0037, 0.0037, 0.0074)).
 // min_tension (N): tensions below it are reported; max_condition_number: above it S_J is reported
 // ill-conditioned (the home pose of the assumed geometry has cond(S_J) = 18.4).
 struct CablePlatformParams {

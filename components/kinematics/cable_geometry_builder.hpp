@@ -13,7 +13,7 @@
 
 namespace servoflow::kinematics {
 
-// "down" | "up" (interpretation.md: the paper's gravity vector means Z points down).
+// "down" | "up" (docs/papers.md: the paper's gravity vector means Z points down).
 inline ZAxis parse_z_axis(const std::string& text) {
   if (text == "down") return ZAxis::kDown;
   if (text == "up") return ZAxis::kUp;

@@ -23,7 +23,7 @@ struct CableRobotGeometry {
   std::size_t cable_count() const { return anchors.size(); }
 };
 
-// ASSUMED ICaSbot-like geometry (the paper does not publish one; see interpretation.md):
+// ASSUMED ICaSbot-like geometry (the paper does not publish one; see docs/papers.md):
 // anchors in the plane Z = 0, in pairs at 90, 210, 330 deg +- 10 deg on a 0.60 m radius; platform
 // points in pairs at c +- 50 deg on a 0.12 m radius; anchor c + s*10 deg is joined to platform
 // point c + s*50 deg (s = +-1). Cable order: c = 90, 210, 330, and s = -1 before s = +1.

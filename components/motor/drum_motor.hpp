@@ -55,7 +55,7 @@ struct DrumMotorState {
 // with tau_m from the "up" row while winding and from the "down" row (a < 0) while paying out.
 // Its moving equilibrium tau_m = tau_L is exactly PWM = Table 3 (n, tau_L), and linearising gives a
 // mechanical time constant J a / (f 60 / 2 pi) near rest: 0.078 s (up) and 0.053 s (down) for
-// motor 1 with J = 3e-3 kg m^2, inside the 0.04-0.09 s that interpretation.md expects.
+// motor 1 with J = 3e-3 kg m^2, inside the 0.04-0.09 s expected from the paper (docs/papers.md).
 // Start-up dead band: the geared motor is self-locking; at rest it stays held until the PWM exceeds
 // the Table 2 intercept a2 tau_L + b2 of the direction it would move in (breakaway), which is above
 // the Table 3 intercept, so stopping and restarting shows the paper's static/dynamic difference.

@@ -12,7 +12,7 @@ namespace servoflow::trajectory {
 //   X = (5/5.69 t) 0.01,  Y = 0,  Z = ((5/5.69 t)^2 + 85) 0.01,  0 <= t <= 5.69.
 // Written with u(t) = x_travel_cm (t - t0) / duration (cm):  x = scale u,  z = scale (u^2 + z_offset_cm).
 // The paper mixes units (u^2 in "cm"); scale = 0.01 m per cm reproduces its 0.85 m -> 1.10 m descent.
-// z_up = false (interpretation.md's default z_axis: down) publishes z as printed (+0.85 -> +1.10 m,
+// z_up = false (the default z_axis: down, docs/papers.md) publishes z as printed (+0.85 -> +1.10 m,
 // below the anchors at Z = 0); z_up = true publishes -z (the platform hangs at negative z).
 // Before t0 the start pose is held, after t0 + duration the end pose; rates are 0 there. The
 // printed path has a velocity step at both ends (x starts at 5/5.69 cm/s, z stops at 8.8 cm/s):

@@ -1,22 +1,6 @@
-# The UR5e-class arm of robot.urdf, described for the chain components: what a URDF does not hold,
-# one drive per URDF joint (a geared PM DC motor with the two-link paper's third-order model), the
-# encoders, the joint friction and the supply.
-#
-# Universal Robots publishes the joints' torques (150 N*m size 3, 28 N*m size 1) and speeds
-# (180 deg/s), not their motors or gears, so the drives are sized from those figures by four rules
-# (tests/unit/chain/test_arm6.cpp checks the numbers below against them):
-#   supply    V = 48 V (UR's joint bus voltage); gear r = 1/101 (load/motor, a strain-wave gear's
-#             typical ratio; assumed)
-#   speed     no-load speed at the load, r V / Kb, is twice the published joint speed (pi rad/s),
-#             so the full speed is reached with half the stall torque left:  Kb = r V / (2 pi)
-#             = 0.0756 V*s/rad, and Km = Kb (SI units)
-#   torque    stall torque at the load at the supply voltage, (Km/r) V/R, is the published joint
-#             torque, so the 48 V saturation bounds the torque where UR's rating does:
-#             R = Km V / (r tau_max) = 2.445 Ohm (150 N*m), 13.10 Ohm (28 N*m)
-#   dynamics  electrical time constant L/R = 0.5 ms; mechanical time constant R Jm/(Km Kb) = 5 ms
-#             (typical servo-motor figures); rotor damping Bm = Jm / (0.5 s)
-# Joint friction (assumed): Coulomb 2 % of the joint torque, viscous 2 % of it at full speed.
-# Encoders: 2^20 counts per load-side revolution (UR's absolute joint encoders are of this class).
+# The UR5e-class arm of robot.urdf, described for the chain components: one geared PM DC motor
+# per URDF joint, the encoders, the joint friction and the supply. How the drives are sized from
+# Universal Robots' published torques and speeds: docs/graphs.md#arm6-robot.
 
 urdf: robot.urdf   # relative to this file
 base_link: base_link

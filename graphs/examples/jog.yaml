@@ -1,15 +1,8 @@
 # Jog: an open-loop PWM duty on one board channel for a while, then 0; the encoders are recorded.
-# `servoflow jog` runs this graph (its default), after checking the channel and PWM against the driver:
-#   servoflow jog --variant hw --set board.device=/dev/ttyUSB0 \
-#       --channel 3 --pwm 15 --for 2s --record out/jog
-# which is the same as
-#   servoflow run graphs/examples/jog.yaml --variant hw \
-#       --set board.device=/dev/ttyUSB0 \
-#       --set jog.channel=3 --set jog.value=0.15 --set jog.duration=2s --record out/jog
-# Without a variant it is a dry run through driver.sim (same limits, no hardware). Limits: the
-# driver refuses any duty outside [min, max] (here ±0.3) before it reaches the wire, and stops the
-# run; the board's watchdog (50 ms) zeroes the outputs if this process dies mid-jog; at the end
-# of the run the driver sends 0. Channels are 0-based: channel 3 is the ICaSbot's motor 4.
+# `servoflow jog` runs this graph (its default), after checking the channel and PWM:
+#   servoflow jog --variant hw --set board.device=/dev/ttyUSB0 --channel 3 --pwm 15 --for 2s
+# Without a variant it is a dry run through driver.sim. Limits and the equivalent `run`:
+# docs/graphs.md#jog.
 graph: jog
 include: [../icasbot/robot.yaml]   # for board.device / board.baud
 clock: {mode: lockstep, period: 1ms, duration: 2.5s}

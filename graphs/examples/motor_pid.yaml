@@ -1,17 +1,8 @@
 # One DC motor tracking a cosine position profile with a PID on the encoder estimate.
 #   trajectory -> pid -> driver -> plant -> estimator -> pid
 # The plant integrates at 10 kHz under a 1 kHz controller; every edge is a DDS topic.
-#
-# Variant hw: the same loop on a motor-controller board over a serial line
-# (docs/board-protocol.md): the plant is the real motor, driver.serial_board sends PWM duty and
-# estimator.serial_board reads the encoder. The PID then commands duty instead of volts: its
-# gains and limits are the sim's divided by the 24 V supply, so the law is the same. Both board
-# blocks name the device; set both (they share one connection):
-#   dev=/dev/ttyUSB0   # or the path `servoflow board-emu --counts-per-rev 4096` prints
-#   servoflow run graphs/examples/motor_pid.yaml --variant hw \
-#       --set board.device=$dev
-# (the variant switches the clock to realtime; the board blocks refuse a lockstep graph when it is built;
-# the emulator must count 4096 per revolution, like the estimator, or the board is refused).
+# Variant hw: the same loop on a board (docs/graphs.md#motor-pid, docs/hardware.md):
+#   servoflow run graphs/examples/motor_pid.yaml --variant hw --set board.device=/dev/ttyUSB0
 graph: motor_pid
 include: [motor.yaml]
 clock: {mode: lockstep, period: 1ms, duration: 10s}

@@ -1,67 +1,7 @@
-# ICaSbot tracking the parabola of Eq. (20) (Korayem et al., Section 5, Figs. 14-17): the platform
-# moves from (0, 0, 0.85) m to (0.05, 0, 1.10) m in 5.69 s (Z down: it descends), then holds.
-#
-#   trajectory ─ reference_pose ─┬─> ik ─ drum_reference ─┬──────────────> pwm_map ─ pwm_feedforward ─┐
-#                                │                        │                  ^ motor_torque          │
-#                                └─> dynamics ─ tension, motor_torque ───────┘                       v
-#                                      ^ estimated_pose        └ tension ─────────────────────> controller
-#                                      │                                          drum_state ─────^  │ pwm_command
-#                                  estimator <─ sensors ─ plant (1 kHz) <─ pwm ─ driver <────────────┘
-#
-# Controller variants (the paper's comparison; one at a time):
-#   eq19               the default: Eq. (12) feedforward with tau from the inverse dynamics
-#                      (Eqs. 2-3, 6-7) + PID on drum angle/speed (Eq. 18) + PID on drum torque
-#                      r T_d - r T from the load cells (Eq. 19). (An empty overlay, for naming.)
-#   eq18               the same without the torque PID
-#   speed_feedforward  Eq. (12) with tau = 0 (speed-only feedforward) + the Eq. (18) PID
-#   traditional        the Eq. (18) PID on the encoders alone, no feedforward ("traditional approach
-#                      of motor control (using just the encoder feedback)", Fig. 14)
-#   waypoints          trajectory.waypoints through four task-space poses instead of Eq. (20)
-# Rate variant, combinable with any of the above (in either order):
-#   step_200ms         the paper's 0.2 s control step (Section 4.1): ik, dynamics, pwm_map,
-#                      controller and driver at 5 Hz, the duty held for 0.2 s. The estimator keeps
-#                      sampling the encoders at 100 Hz (the board reads them continuously).
-# Default rates: control at 100 Hz, plant at 1 kHz (2 substeps of 0.5 ms per tick).
-# Duration: 5.69 s, the path of Eq. (20) ("0 <= t <= 5.69"). hold_end runs to 6.5 s with the end
-# pose held: the printed path stops from 8.8 cm/s to rest within one control step, and with the
-# assumed geometry and motors the hard braking that follows slackens a cable (a plant fault); see
-# the report in tests/plugins/test_icasbot_graph.cpp.
-#
-# Gains. Eq. (18): Table 4's kp 0.035, ki 0.02, kd 0.004 read as duty fraction per rad
-# (interpretation.md). Eq. (19)'s torque PID gains are not published; servoflow's choice:
-#   torque.kp = 1.0 fraction per N*m: about the PWM map's own torque sensitivity a (1.04-1.30
-#     fraction per N*m in Table 3), so a torque error is corrected by roughly the duty the map would
-#     give it;
-#   torque.ki = 1.0 fraction per N*m*s, torque.limit = 0.05: a slow trim whose integral cannot
-#     exceed 5 % duty (it would otherwise fight the angle integrator over a tension bias);
-#   torque.kd = 0: the load cells are noisy and give no rate.
-# Eq. (3)'s K_P, K_D (not published): 4 1/s^2 and 4 1/s on every DOF, critically damped at 2 rad/s,
-# so that w_n T = 0.4 at the paper's 0.2 s step too. (100 and 20, w_n = 10 rad/s, track slightly
-# better at 100 Hz but at 0.2 s, w_n T = 2, the loop through the tension reference, the torque
-# term of Eq. 12 and the torque PID oscillates with a 0.4 s period until a cable goes slack at
-# 3.4 s.) The same gains serve both rates so the comparison changes one thing only.
-# The inverse dynamics' tau includes J beta_ddot_d with the drum inertia of the robot file and
-# c = 0 (viscous losses are inside Table 3's speed polynomial).
-#
-# Variant hw: the same graph on the rig through a motor-controller board (docs/board-protocol.md),
-# in realtime. The plant is the real robot; driver.serial_board replaces driver.sim (same ports:
-# command in, applied duty out on /icasbot/pwm) and the node `sensor_board` (estimator.serial_board) takes
-# the plant's place as the writer of /icasbot/sensors (encoder counts and load-cell tensions in N,
-# calibrated with the robot file's load_cells.offset/scale), so estimator.cable and everything
-# else run unchanged. Both board blocks take the device from the robot file's board.device (they
-# share one connection), so one --set points them at the board:
-#   servoflow board-emu --model icasbot --robot graphs/icasbot/robot.yaml > emu.out &   # dev=$(head -1 emu.out)
-#   servoflow run graphs/icasbot/parabola.yaml --variant hw \
-#       --set board.device=$dev --record out/parabola_hw
-# FEEDBACK at 500 Hz (six encoders + six load cells, 85-byte frames: 43 % of 1 Mbaud), so the
-# sample the 100 Hz loop reads is at most ~3 ms old; the board's watchdog is 50 ms (5 control
-# periods); its overload protection zeroes every output above 10 N on any cable (5x the static
-# 2 N). The drums count from the board's power-up (zero_on_activate: false): the rig must be at
-# the reference pose (home) when the board starts, as estimator.cable assumes.
-#
-# Infeasible desired tensions (slack, ill-conditioned S_J) are logged once by dynamics.cable_inverse
-# and counted; a slack cable in the PLANT stops the run with a fault (see the blocks' headers).
-
+# ICaSbot tracking the parabola of Eq. (20) (Korayem et al., Section 5): Eq. 19 against the
+# speed-only feedforward and the traditional PID; variants for the 0.2 s step and the rig (hw).
+#   trajectory -> ik -> dynamics -> pwm_map -> controller -> driver -> plant -> estimator
+# The data flow, every variant, the gains and why: docs/graphs.md#icasbot-parabola.
 graph: icasbot_parabola
 include: [robot.yaml]
 clock: {mode: lockstep, period: 1ms, duration: 5.69s}   # the path of Eq. (20); hold_end runs on

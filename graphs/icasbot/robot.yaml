@@ -1,21 +1,8 @@
-# ICaSbot, the six-cable suspended robot of Korayem et al., "A method for simultaneous control of
-# speed and torque of the motors of a cable suspended robot for tracking procedure" (Scientia
-# Iranica 2013, seeds/000). Included by the ICaSbot graphs; referenced from params as ${geometry},
-# ${platform}, ${motors}, ${pwm_tables}, ... Readings of what the paper leaves open follow
-# interpretation.md (axes, signs, units). Every top-level map below is bound strictly by the
-# blocks, so it holds only keys the blocks know.
+# ICaSbot, the six-cable suspended robot of Korayem et al. (Scientia Iranica 2013): geometry,
+# platform, motors, PWM tables, sensors. Included by the ICaSbot graphs (${geometry}, ...).
+# The geometry is ASSUMED (the paper publishes none): docs/graphs.md#icasbot-robot and
+# docs/papers.md. Every top-level map is bound strictly by the blocks.
 
-# ---------------------------------------------------------------------------------------------
-# ASSUMED GEOMETRY. The paper publishes no anchor or platform coordinates. These are servoflow's
-# ICaSbot-like stand-in (interpretation.md), identical to kinematics::make_icasbot_geometry():
-#   anchors in the plane Z = 0, in pairs at 90, 210, 330 deg +- 10 deg on a 0.60 m radius;
-#   platform points in pairs at c +- 50 deg (c = 90, 210, 330) on a 0.12 m radius;
-#   anchor c + s*10 deg is joined to platform point c + s*50 deg (s = -1, +1), in that order.
-# With Z pointing down (the paper's gravity vector, Eq. 1) the platform hangs at +z; the home pose
-# (0, 0, 0.85 m) is the start of the parabola, Eq. (20), where every cable is 0.9933 m long and
-# carries 1.962 N. Results that depend on the geometry (tensions, conditioning, drum speeds of
-# each cable) are results for THIS geometry, not the real robot's.
-# ---------------------------------------------------------------------------------------------
 geometry:
   anchors:            # A_i, world frame, m (ASSUMED)
     - [0.104188906600158, 0.590884651807325, 0.0]
@@ -32,13 +19,13 @@ geometry:
     - [0.020837781320032, -0.118176930361465, 0.0]
     - [0.112763114494309, 0.04104241719908, 0.0]
   drum_radius: 0.015  # m: from tau = r m g with the paper's 0.0294 N*m at 200 g (Section 4.1)
-  z_axis: down        # interpretation.md: g = [0, 0, -mg, 0] on the left of Eq. (1) means Z points down
+  z_axis: down        # docs/papers.md: g = [0, 0, -mg, 0] on the left of Eq. (1) means Z points down
   reference_pose: [0.0, 0.0, 0.85, 0.0, 0.0, 0.0]   # m, rad: drum angles are 0 here (home, start of Eq. 20)
 
 # Platform (end-effector) of Eq. (1). Not published: 1.0269 kg makes every cable carry 200 g at
 # home, the paper's reference load (r T = 0.0294 N*m); the inertia is an assumed small plate.
 platform:
-  mass: 1.0269        # kg (ASSUMED, interpretation.md)
+  mass: 1.0269        # kg (ASSUMED, docs/papers.md)
   inertia:            # kg*m^2, body frame about the centre of mass (ASSUMED)
     - [0.0037, 0.0, 0.0]
     - [0.0, 0.0037, 0.0]

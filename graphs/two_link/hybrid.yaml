@@ -1,31 +1,7 @@
 # The two-link paper's hybrid computed-torque control (Fateh & Izadbakhsh, Fig. 2) and its
-# ablation (Figs. 4-11): both joints track θd = a − a cos(π t/T), a = 0.5 rad, T = 1 s, held after
-# T, for 2 s, from rest (the arm held against gravity).
-#
-#   trajectory ─ reference, reference_rate ─┬─> dynamics (τ, dτ/dt) ─> controller ─> driver ─> plant
-#                                           └──────────────────────────^   ^  measured          │
-#                                                                          └── plant_state <────┘
-#
-# Rates. The paper's controller is continuous. Here every block runs at 10 kHz and the plant
-# integrates 10 RK4 steps of 10 µs within each period (the electrical pole is at −100 1/s, the
-# closed loop near 270 rad/s), so the controller is a 10 kHz zero-order hold; `fast` runs
-# everything at 100 kHz (one RK4 step per tick), closer still to continuous control. `sampled`
-# is the realistic case: controller, estimator and driver at 1 kHz with encoder quantisation
-# (4096 counts/rev) and a filtered finite-difference velocity (100 Hz: without it one count per
-# millisecond is 1.5 rad/s, 25 V through k_θ̇ = 16 V/(rad/s), and the command saturates), plant at
-# 10 kHz; `hold_1khz` is the same hold on the true state.
-#
-# Ablation variants (one at a time, or combined with fast, hold_1khz or sampled):
-#   no_computed_torque   d not cancelled (Fig. 8)
-#   no_feedforward       no (sI − A) x_d path (Fig. 10)
-#   state_feedback_only  kᵀ(x_d − x) alone (Fig. 11)
-#   hybrid_measured      τ, dτ/dt from the measured q, q̇, q̈ (Section IV's modified law)
-#   consistent_start     the plant starts on x_d(0) (θ̈d(0) = aπ²/T²), k acts on u, 1 s: the
-#                        paper's Section III claim of zero tracking error
-#
-# The gains k = [100, 16, 0] act on volts (100 V/rad, 16 V/(rad/s)): the reading that reproduces
-# the paper's ablation (interpretation.md).
-
+# ablation (Figs. 4-11): both joints track a - a cos(pi t / T), a = 0.5 rad, T = 1 s, for 2 s.
+#   trajectory -> dynamics (tau, dtau/dt) -> controller -> driver -> plant -> controller
+# Rates, the ablation and rate variants, and the gains: docs/graphs.md#two-link-hybrid.
 graph: two_link_hybrid
 include: [robot.yaml]
 clock: {mode: lockstep, period: 100us, duration: 2s}

@@ -1,16 +1,16 @@
 # The two-link elbow manipulator driven by PM DC motors of Fateh & Izadbakhsh, "Robust Control
-# of a High-Speed Manipulator in State Space" (seeds/002), Table I. Included by the two-link
+# of a High-Speed Manipulator in State Space", Table I. Included by the two-link
 # graphs; referenced from params as ${arm}, ${motors.joint1}, ...
-# Where the paper is silent, the values follow servoflow's reading in interpretation.md.
+# Where the paper is silent, the values follow servoflow's reading in docs/papers.md.
 
 arm:
   l1: 1.0             # m, Table I
   l2: 1.0             # m, Table I
   m1: 1.0             # kg, Table I
   m2: 1.0             # kg, Table I
-  g: 9.81             # m/s^2; the paper gives none (interpretation.md)
-  mass_model: point   # mass at each link's far end: matches the paper's torques (interpretation.md)
-  gravity: true       # vertical plane, angles from the horizontal (interpretation.md)
+  g: 9.81             # m/s^2; the paper gives none (docs/papers.md)
+  mass_model: point   # mass at each link's far end: matches the paper's torques (docs/papers.md)
+  gravity: true       # vertical plane, angles from the horizontal (docs/papers.md)
 
 motors:
   joint1: &table_i_motor   # Table I, both joints

@@ -25,7 +25,7 @@ TEST(CableGeometryBuilder, RoundTripsTheIcasbotGeometry) {
     EXPECT_EQ(b.platform_points[i], g.platform_points[i]);
   }
   const CableRobot r(b, icasbot_home_pose());
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.reference_lengths()[i], 0.9933, 5e-5);  // interpretation.md
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.reference_lengths()[i], 0.9933, 5e-5);  // the assumed geometry, docs/papers.md
 }
 
 TEST(CableGeometryBuilder, ErrorsNameTheEntry) {

@@ -127,7 +127,7 @@ TEST(DcMotor, LoadSideThirdOrderDynamicsMatchEq17) {
   const double bv = 0.02 * 0.02 / JL;
   const double c_tau = 0.02 * 0.02 * 0.1 / JL;
   const double c_taudot = 0.02 * 0.02 * 1e-3 / JL;
-  // The interpretation's closed forms: A row 3 = [0, −5000, −110], u = 4000 v, d3 = −(400τ + 4τ̇).
+  // Closed forms of the paper's state space (docs/papers.md): A row 3 = [0, −5000, −110], u = 4000 v, d3 = −(400τ + 4τ̇).
   EXPECT_NEAR(a1, 5000.0, 1e-9);
   EXPECT_NEAR(a2, 110.0, 1e-10);
   EXPECT_NEAR(bv, 4000.0, 1e-9);

@@ -27,7 +27,7 @@ TEST(CosineProfile, EndpointsAndMidpointMatchThePaperFormula) {
   // Peak velocity a·π/T at T/2.
   EXPECT_NEAR(p.sample(0.5).velocity, 0.5 * kPi, 1e-14);
   EXPECT_NEAR(p.sample(0.5).acceleration, 0.0, 1e-14);
-  // The acceleration steps the interpretation quotes: ±a·π²/T² ≈ ±4.93 rad/s².
+  // The acceleration steps at the ends of the cosine profile: ±a·π²/T² ≈ ±4.93 rad/s².
   EXPECT_NEAR(p.sample(0.0).acceleration, 4.934802200544679, 1e-12);
   EXPECT_NEAR(p.sample(1.0).acceleration, -4.934802200544679, 1e-12);
   EXPECT_NEAR(p.sample(0.25).position, 0.5 - 0.5 * std::sqrt(0.5), 1e-15);
