@@ -140,6 +140,12 @@ std::pair<double, double> feedback_gaps_ms(const std::string& err) {
   return {std::stod(m[1]), std::stod(m[2])};
 }
 
+// The tracking tests compare against strict bounds that only hold at SCHED_FIFO.
+bool fifo_refused(const Process& runner, const Process& emulator) {
+  return runner.err().find("SCHED_FIFO refused") != std::string::npos ||
+         emulator.err().find("SCHED_FIFO refused") != std::string::npos;
+}
+
 // A realtime run whose ticks started more than this late was starved by the machine, not by us.
 constexpr double kStarvedMs = 10.0;  // 10 control periods
 
@@ -174,7 +180,8 @@ bool stalled(const Process& p) { return p.err().find("is in its safe state: the 
 // delivery runs in kernel workers at normal priority; the recorder writes from the executor thread,
 // so dirty-page throttling may stall it too), and such a run deviates by 40-70 mrad. A run whose
 // report shows ticks > 10 ms late, or whose driver saw a FEEDBACK gap > 10 ms (board clock or
-// arrival), is retried (3 attempts); if every attempt was starved, only the loose bounds are checked.
+// arrival), is retried (3 attempts); if every attempt was starved, the loose bounds are checked and
+// the test is skipped (GTEST_SKIP, with the reason), never passed.
 TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
   const fs::path sim_dir = out_dir("tracking_sim");
   Process sim({kBin, "run", kMotorPid, "--duration", "2", "--domain", "140", "--no-progress", "--record", sim_dir.string()});
@@ -193,6 +200,7 @@ TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
     Process hw(hw_run(kMotorPid, emu.path, 141, hw_dir.string(), 2.0,
                       {"--fifo", "--record-topic", "/motor/estimate", "--set", "driver.feedback_timeout=2s"}));
     const int rc = hw.wait_exit(30000);
+    if (fifo_refused(hw, emu.proc)) GTEST_SKIP() << "SCHED_FIFO was refused: this test needs it (run as root or with CAP_SYS_NICE)";
     if (stalled(hw)) {
       std::printf("attempt %d: stalled past the freshness bound (exit %d)\n", attempt, rc);
       emu.proc.signal(SIGTERM);
@@ -237,7 +245,9 @@ TEST(Hil, RealtimeOnTheEmulatorTracksLikeTheLockstepSimulation) {
     EXPECT_LT(e_hw, 1.5 * e_sim + 0.005) << log;
     EXPECT_NEAR(q_end_hw, q_end_sim, 2 * 2 * M_PI / 4096);
   } else {
-    std::printf("every attempt was starved (best: ticks up to %.1f ms late): strict bounds not checked\n", late_ms);
+    // A gross error still fails above; a starved run cannot show the strict bounds: skipped, not passed.
+    GTEST_SKIP() << "every attempt was starved (best: ticks up to " << late_ms
+                 << " ms late): the strict bounds cannot be judged on this machine now";
   }
 }
 
@@ -482,7 +492,7 @@ TEST(Hil, JogMovesOnlyTheJoggedChannel) {
 // cm), hw error within 1.25x the sim's + 0.03 cm, mean tensions within 0.02 N (a load-cell scale
 // off by 5 % would be 0.1 N). A run the machine starved (ticks > 10 ms late, FEEDBACK gaps > 10 ms)
 // is retried, as above (arrival gaps count beyond the 10 ms the 100 Hz host waits between reads);
-// if every attempt was starved, only the loose bounds are checked. Emulator and runner at
+// if every attempt was starved, the loose bounds are checked and the test is skipped. Emulator and runner at
 // SCHED_FIFO, as in the motor_pid test: at normal priority on a loaded machine the board's stream
 // stalled for 30-40 ms and one run deviated by 0.26 cm.
 double pose_diff_cm(const servoflow::test::Csv& a, const servoflow::test::Csv& b, double t_end, int* compared) {
@@ -543,6 +553,7 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
                 "driver.feedback_timeout=2s", "--record-topic", "/icasbot/estimated_pose", "--record-topic",
                 "/icasbot/reference_pose", "--record-topic", "/icasbot/sensors", "--record-topic", "/icasbot/pwm"});
     const int rc = hw.wait_exit(60000);
+    if (fifo_refused(hw, emu.proc)) GTEST_SKIP() << "SCHED_FIFO was refused: this test needs it (run as root or with CAP_SYS_NICE)";
     emu.proc.signal(SIGTERM);
     ASSERT_EQ(emu.proc.wait_exit(10000), 0);
     if (stalled(hw)) {
@@ -588,7 +599,8 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
     EXPECT_LT(e_hw, 1.25 * e_sim + 0.03) << log;
     EXPECT_LT(lc_worst, 0.02) << log;
   } else {
-    std::printf("every attempt was starved (best: %.1f ms late): strict bounds not checked\n", late_ms);
+    GTEST_SKIP() << "every attempt was starved (best: " << late_ms
+                 << " ms late): the strict bounds cannot be judged on this machine now";
   }
 }
 
