@@ -127,8 +127,10 @@ TEST(View, PagePlotsTheSamplesOfARunningGraph) {
                                     "install it with tools/setup.sh (apt-get install chromium)";
   Fixture f;
 
+  // The page is under test, not the loop: a stall of the loaded machine past the driver's 20 ms
+  // bound (docs/safety.md) must not end the run the page is plotting.
   Child graph({"run", kGraph, "--mode", "realtime", "--duration", "60", "--domain", kDomain, "--no-progress",
-               "--record", (f.tmp / "run").string(), "--record-topic", kTopic});
+               "--record", (f.tmp / "run").string(), "--record-topic", kTopic, "--set", "driver.max_age=5s"});
   ASSERT_TRUE(graph.wait_for("running 'motor_pid'")) << graph.err();
 
   Child view({"view", "--domain", kDomain, "--port", "0", "--window", "30"});  // the move at 0.5-1.5 s stays in view
