@@ -166,6 +166,14 @@ class Loader {
   Diagnostics& diag_;
 };
 
+// "2" -> 2 when a list of `size` has that index, else -1.
+long list_index(const std::string& part, std::size_t size) {
+  if (part.empty() || part.size() > 9 || !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return -1;
+  long i = std::stol(part);
+  return static_cast<std::size_t>(i) < size ? i : -1;
+}
+
 // A copy with no source marks, so errors about it say "<command line>" rather than a bogus 1:1.
 YAML::Node unmarked_copy(const YAML::Node& n) {
   if (n.IsScalar()) return YAML::Node(n.Scalar());
@@ -226,6 +234,103 @@ Definitions load_definitions(const std::string& path, Diagnostics& diag) {
 }
 
 namespace {
+
+// The value a "${a.b}" scalar refers to in the definitions (following chains of references and
+// list indices); an undefined node when it names nothing (the binder reports that later).
+YAML::Node referenced(const Definitions& defs, const YAML::Node& n, int depth = 0) {
+  if (!n.IsScalar() || depth > 8) return n;
+  const std::string& s = n.Scalar();
+  if (s.size() < 4 || s.compare(0, 2, "${") != 0 || s.back() != '}') return n;
+  std::string path = s.substr(2, s.size() - 3);
+  YAML::Node cur;
+  std::size_t start = 0;
+  for (bool first = true;; first = false) {
+    std::size_t d = path.find('.', start);
+    std::string part = path.substr(start, d == std::string::npos ? std::string::npos : d - start);
+    const YAML::Node& c = cur;  // const lookups: they never add entries
+    const YAML::Node next = first ? defs.root[part]
+                            : c.IsMap() ? c[part]
+                            : (c.IsSequence() && list_index(part, c.size()) >= 0)
+                                ? c[static_cast<std::size_t>(list_index(part, c.size()))]
+                                : YAML::Node(YAML::NodeType::Undefined);
+    if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    cur.reset(next);
+    if (d == std::string::npos) break;
+    start = d + 1;
+  }
+  return referenced(defs, cur, depth + 1);
+}
+
+// A map or list given by reference (${ref}) as one of references to each of its entries
+// (${ref.key}, ${ref.0}): a --set below it then changes this use only, the others still see the
+// definition, and every value not set keeps its file and line for the binder's messages.
+YAML::Node referring_copy(const std::string& ref, const YAML::Node& target) {
+  const std::string base = ref.substr(0, ref.size() - 1);  // "${a.b"
+  if (target.IsMap()) {
+    YAML::Node out(YAML::NodeType::Map);
+    for (auto it = target.begin(); it != target.end(); ++it) out[it->first.Scalar()] = base + "." + it->first.Scalar() + "}";
+    return out;
+  }
+  YAML::Node out(YAML::NodeType::Sequence);
+  for (std::size_t i = 0; i < target.size(); ++i) out.push_back(base + "." + std::to_string(i) + "}");
+  return out;
+}
+
+// `node` with `value` written at parts[i..] below it, as a new container at every level on the
+// way (creating maps as needed); everything off the path is shared, not copied, and keeps its
+// file position. Nothing is changed in place, so a map that a YAML alias (&a ... *a) or a ${ref}
+// also gives to others keeps its value for them: `motors.joint2.Km=0.03` leaves joint1 (the same
+// &anchor) as it was, and `plant.arm.m1=1.2` goes through a referring_copy() of ${arm}, so the
+// controller's model, which also uses ${arm}, stays nominal. A numeric part indexes an existing
+// list (controller.k.0=120).
+YAML::Node with_set(const YAML::Node& node, const std::vector<std::string>& parts, std::size_t i, const YAML::Node& value,
+                    const Definitions& defs, std::string& error) {
+  if (i == parts.size()) return value;
+  YAML::Node cur = node;
+  const YAML::Node named = referenced(defs, node);
+  if (node.IsScalar() && (named.IsMap() || named.IsSequence())) cur = referring_copy(node.Scalar(), named);
+  const std::string& part = parts[i];
+  if (cur.IsSequence()) {
+    const long index = list_index(part, cur.size());
+    if (index < 0) {
+      error = "'" + parts[i - 1] + "' is a list of " + std::to_string(cur.size()) + "; '" + part + "' is not an index of it";
+      return node;
+    }
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (std::size_t k = 0; k < cur.size(); ++k)
+      out.push_back(static_cast<long>(k) == index ? with_set(cur[k], parts, i + 1, value, defs, error) : cur[k]);
+    return out;
+  }
+  YAML::Node out(YAML::NodeType::Map);
+  bool found = false;
+  if (cur.IsMap())
+    for (auto it = cur.begin(); it != cur.end(); ++it) {
+      const bool here = it->first.Scalar() == part;
+      found = found || here;
+      out[it->first] = here ? with_set(it->second, parts, i + 1, value, defs, error) : it->second;
+    }
+  if (!found) out[part] = with_set(YAML::Node(), parts, i + 1, value, defs, error);
+  return out;
+}
+
+std::vector<std::string> dotted_parts(const std::string& path) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t d = path.find('.', start);
+    parts.push_back(path.substr(start, d == std::string::npos ? std::string::npos : d - start));
+    if (d == std::string::npos) return parts;
+    start = d + 1;
+  }
+}
+
+// Writes value at path below target (a node's params, a definition, the clock); "" or why not.
+std::string set_at_path(YAML::Node target, const std::string& path, const YAML::Node& value, const Definitions& defs) {
+  std::string error;
+  YAML::Node updated = with_set(target, dotted_parts(path), 0, value, defs, error);
+  if (error.empty()) target = updated;  // rebinds the owner's entry to the new map
+  return error;
+}
 
 GraphSpec load_graph_checked(const std::string& path, const LoadOptions& options) {
   Diagnostics diag;
@@ -364,19 +469,8 @@ GraphSpec load_graph_checked(const std::string& path, const LoadOptions& options
         target.reset(node["params"]);
       }
     }
-    // Walk the dotted path, creating maps as needed.
-    std::size_t start = 0;
-    while (true) {
-      std::size_t d = rest.find('.', start);
-      std::string part = rest.substr(start, d == std::string::npos ? std::string::npos : d - start);
-      if (d == std::string::npos) {
-        target[part] = value;
-        break;
-      }
-      if (!target[part] || !target[part].IsMap()) target[part] = YAML::Node(YAML::NodeType::Map);
-      target.reset(target[part]);  // reset() rebinds; operator= would overwrite the parent
-      start = d + 1;
-    }
+    std::string error = set_at_path(target, rest, value, g.definitions);
+    if (!error.empty()) diag.error({}, head, s, "--set: " + error);
   }
 
   g.resolved = root;

@@ -53,6 +53,20 @@ class Binder {
     while (dot != std::string::npos) {
       std::size_t next = path.find('.', dot + 1);
       std::string part = path.substr(dot + 1, next == std::string::npos ? std::string::npos : next - dot - 1);
+      if (cur.IsSequence()) {  // ${geometry.anchors.0}: list elements by index
+        const bool index = !part.empty() && part.size() < 10 &&
+                           std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (!index || std::stoul(part) >= cur.size()) {
+          diag_.error(location_of(v.file, v.node), node_.name, key,
+                      "reference " + s + ": '" + walked + "' is a list of " + std::to_string(cur.size()) + "; '" + part +
+                          "' is not an index of it");
+          return {YAML::Node(), v.file};
+        }
+        cur.reset(cur[std::stoul(part)]);
+        walked += "." + part;
+        dot = next;
+        continue;
+      }
       if (!cur.IsMap() || !cur[part]) {
         std::vector<std::string> names;
         if (cur.IsMap())

@@ -216,6 +216,64 @@ TEST(GraphLoader, SetOverridesADefinitionForEveryNodeThatUsesIt) {
   }
 }
 
+// --set never changes a value for anyone but the path it names: a map reached through a ${ref}
+// becomes a map of references to the definition's entries (the plant's arm changes, the model
+// that also uses ${arm} does not), a map shared by a YAML alias is copied on the way (joint2's Km
+// changes, joint1's stays), and a numeric part indexes a list.
+TEST(GraphLoader, SetChangesOnlyThePathItNames) {
+  fs::path defs = write_temp("study_defs.yaml", R"(
+arm: {m1: 1.0, m2: 2.0}
+motors:
+  joint1: &motor {Km: 0.02, R: 0.1}
+  joint2: *motor
+slopes: [1.0, 2.0, 3.0]
+)");
+  fs::path f = write_temp("study.yaml", "include: [" + defs.string() + R"(]
+nodes:
+  plant: {plugin: test.source, params: {arm: "${arm}", slopes: "${slopes}", k: [1, 2, 3]}, outputs: {out: /x}}
+  model: {plugin: test.source, params: {arm: "${arm}"}, outputs: {out: /y}}
+)");
+  GraphSpec g = load_graph(f.string(), LoadOptions{{}, {"plant.arm.m1=1.5", "motors.joint2.Km=0.03", "plant.k.1=5",
+                                                        "plant.slopes.2=7"}, {}});
+  const YAML::Node arm = g.nodes[0].params["arm"];
+  EXPECT_EQ(arm["m1"].as<double>(), 1.5);
+  EXPECT_EQ(arm["m2"].as<std::string>(), "${arm.m2}") << "the rest still refers to the definition";
+  EXPECT_EQ(g.nodes[1].params["arm"].as<std::string>(), "${arm}") << "the model keeps the nominal arm";
+  EXPECT_EQ(g.definitions.root["arm"]["m1"].as<double>(), 1.0);
+  EXPECT_EQ(g.definitions.root["motors"]["joint2"]["Km"].as<double>(), 0.03);
+  EXPECT_EQ(g.definitions.root["motors"]["joint2"]["R"].as<double>(), 0.1);
+  EXPECT_EQ(g.definitions.root["motors"]["joint1"]["Km"].as<double>(), 0.02) << "the &motor alias is not shared";
+  const YAML::Node k = g.nodes[0].params["k"];
+  ASSERT_TRUE(k.IsSequence());
+  EXPECT_EQ(k[0].as<int>() * 100 + k[1].as<int>() * 10 + k[2].as<int>(), 153);
+  const YAML::Node slopes = g.nodes[0].params["slopes"];
+  ASSERT_TRUE(slopes.IsSequence());
+  EXPECT_EQ(slopes[0].as<std::string>(), "${slopes.0}");
+  EXPECT_EQ(slopes[2].as<double>(), 7.0);
+  EXPECT_EQ(g.definitions.root["slopes"][2].as<double>(), 3.0);
+
+  try {
+    load_graph(f.string(), LoadOptions{{}, {"plant.k.3=1"}, {}});
+    FAIL() << "an index past the list's end loaded";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set: 'k' is a list of 3; '3' is not an index of it"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The binder follows references into lists (${robot.slopes.1}), as --set's copies write them.
+TEST(GraphLoader, ReferencesIndexLists) {
+  fs::path f = write_temp("list_ref.yaml", "include: [" SERVOFLOW_SOURCE_DIR R"(/tests/runtime/graphs/definitions.yaml]
+nodes:
+  src: {plugin: test.source, params: {slope: "${robot.slopes.1}", offset: "${robot.slopes.5}"}, outputs: {out: /x}}
+)");
+  const std::string text = errors_of(f.string());
+  EXPECT_NE(text.find("reference ${robot.slopes.5}: 'robot.slopes' is a list of 2; '5' is not an index of it"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("slopes.1"), std::string::npos) << text;
+}
+
 TEST(GraphLoader, DurationsAndRates) {
   std::int64_t ns = 0;
   EXPECT_TRUE(parse_duration_ns("200ms", ns));
