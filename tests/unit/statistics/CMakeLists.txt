@@ -1,0 +1,1 @@
+servoflow_family_tests()
