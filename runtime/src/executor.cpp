@@ -255,7 +255,7 @@ class Executor {
 void Executor::bind() {
   const std::string participant = "servoflow/" + g_.spec.name + (opt_.process.empty() ? "" : "/" + opt_.process);
   int domain = opt_.domain >= 0 ? opt_.domain : g_.spec.domain;
-  transport_ = std::make_unique<Transport>(domain, participant);
+  if (opt_.dds) transport_ = std::make_unique<Transport>(domain, participant);
 
   std::set<std::string> record_only(opt_.record_topics.begin(), opt_.record_topics.end());
   if (!opt_.record_dir.empty()) recorder_ = std::make_unique<Recorder>(opt_.record_dir);
@@ -288,8 +288,8 @@ void Executor::bind() {
       // Half a second of samples kept for repairs to a reliable observer (e.g. servoflow record).
       std::int64_t period = writer.spec->period_ns;
       qos.writer_history = static_cast<int>(std::clamp<std::int64_t>(500'000'000 / std::max<std::int64_t>(period, 1), 256, 5000));
-      lt->writer = transport_->make_writer(t.name, t.spec.type, qos, writer.spec->name, t.spec.unit);
-      if (!lockstep_ && !remote_reader)
+      if (transport_) lt->writer = transport_->make_writer(t.name, t.spec.type, qos, writer.spec->name, t.spec.unit);
+      if (lt->writer && !lockstep_ && !remote_reader)
         lt->observer_ring = observer_feed_.add(lt->writer.get(), lt->ops, *lt->slot, period);
       if (recorder_ && (record_only.empty() || record_only.count(t.name)))
         lt->record_stream = recorder_->add_topic(t.name, t.spec.type, t.spec.size, t.spec.aux_size);
@@ -575,6 +575,7 @@ RunReport Executor::run() {
     if (int s = g_signal.load()) {
       report.message = std::string("stopped by ") + (s == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
                        std::to_string(t * 1e-9) + " s";
+      report.interrupted = true;
       break;
     }
     std::int64_t late = 0;
@@ -704,17 +705,31 @@ void write_run_yaml(const BuiltGraph& g, const RunOptions& opt) {
   out << YAML::Key << "definitions" << YAML::Value << g.spec.definitions.root;
   out << YAML::EndMap;
   std::ofstream f(opt.record_dir + "/run.yaml");
-  f << out.c_str() << "\n";
+  f << out.c_str() << "\n" << opt.run_yaml_extra;
 }
 
 }  // namespace
 
 GraphSpec load_for_run(const GraphOptions& opt);
 
-RunReport run_graph(const RunOptions& opt) {
-  RunReport report;
+struct RunSession::Plugins {
   PluginRegistry registry;
+};
+
+RunSession::RunSession() : plugins_(std::make_unique<Plugins>()) {}
+RunSession::~RunSession() = default;
+
+RunReport run_graph(const RunOptions& opt) { return RunSession().run(opt); }
+
+RunReport RunSession::run(const RunOptions& opt) {
+  RunReport report;
+  PluginRegistry& registry = plugins_->registry;
   BuiltGraph g;
+  if (!opt.dds && !opt.process.empty()) {
+    report.exit_code = kExitUsage;
+    report.message = "--process " + opt.process + ": a run without DDS has no other processes to talk to";
+    return report;
+  }
   try {
     GraphSpec spec = load_for_run(opt);
     if (!opt.mode.empty()) spec.clock.mode = opt.mode == "realtime" ? ClockMode::realtime : ClockMode::lockstep;

@@ -3,6 +3,7 @@
 // plugin SDK (and not covered by the plugin ABI version).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,11 @@ struct RunOptions : GraphOptions {
   bool lock_memory = false;             // mlockall
   int cpu = -1;                         // pin the executor thread
   std::string command_line;             // for run.yaml
+  // false: no DDS participant at all, nothing published (a lockstep run of the whole graph in one
+  // process that nobody watches, as the batched experiment runner makes them). Refused with
+  // `process`; the recording and the results are the same as with DDS.
+  bool dds = true;
+  std::string run_yaml_extra;           // top-level YAML keys appended to run.yaml as they are
 };
 
 // Per rate group, after a run.
@@ -48,12 +54,29 @@ struct GroupStats {
 struct RunReport {
   int exit_code = kExitOk;
   std::string message;                  // why it stopped
+  bool interrupted = false;             // by SIGINT or SIGTERM (the exit code stays 0)
   double simulated_s = 0;
   double wall_s = 0;
   std::vector<GroupStats> groups;
 };
 
 RunReport run_graph(const RunOptions& options);
+
+// Many runs in one process (the batched experiment runner): the plugin libraries are loaded by
+// the first run that needs them and kept for the session; every run builds its graph afresh, so a
+// run's results are those of run_graph() in a process of its own. One run at a time.
+class RunSession {
+ public:
+  RunSession();
+  ~RunSession();
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+  RunReport run(const RunOptions& options);
+
+ private:
+  struct Plugins;
+  std::unique_ptr<Plugins> plugins_;
+};
 
 // A graph as built (plugins loaded, parameters bound, ports declared), not run: what a tool needs
 // to address a node's ports and parameters.
