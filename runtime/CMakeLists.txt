@@ -52,7 +52,7 @@ target_include_directories(servoflow_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(servoflow_runtime
   PUBLIC servoflow_sdk
-  PRIVATE servoflow_msgs yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads PkgConfig::HTTPLIB
+  PRIVATE servoflow_msgs servoflow::statistics yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads PkgConfig::HTTPLIB
           ${CMAKE_DL_LIBS})
 target_compile_definitions(servoflow_runtime PRIVATE
   SERVOFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"

@@ -2,7 +2,7 @@ file(GLOB servoflow_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/se
 add_executable(servoflow ${servoflow_cli_sources})
 target_link_libraries(servoflow PRIVATE servoflow::runtime CLI11::CLI11 spdlog::spdlog
                       servoflow::board servoflow::motor servoflow::estimation servoflow::plants servoflow::pwm_map
-                      servoflow::kinematics servoflow::dynamics servoflow::control yaml-cpp)
+                      servoflow::kinematics servoflow::dynamics servoflow::control servoflow::statistics yaml-cpp)
 target_compile_definitions(servoflow PRIVATE SERVOFLOW_DEFAULT_JOG_GRAPH="${PROJECT_SOURCE_DIR}/graphs/examples/jog.yaml")
 set_target_properties(servoflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 install(TARGETS servoflow RUNTIME DESTINATION bin)

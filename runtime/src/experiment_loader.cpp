@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 
+#include "experiment_parser.hpp"
 #include "graph_spec.hpp"
 #include "servoflow/experiment.hpp"
 #include "yaml_file.hpp"
@@ -46,6 +47,8 @@ const char* plot_kind_name(PlotKind kind) {
     case PlotKind::time: return "time";
     case PlotKind::error: return "error";
     case PlotKind::xy: return "xy";
+    case PlotKind::box: return "box";
+    case PlotKind::scatter: return "scatter";
   }
   return "?";
 }
@@ -63,98 +66,28 @@ const RunSpec* ExperimentSpec::find_run(const std::string& n) const {
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"experiment", "description", "graph", "variants", "sets", "runs", "metrics", "plots"};
+const std::vector<std::string> kTopKeys = {"experiment", "description", "graph",   "variants",    "sets",      "runs",
+                                           "metrics",    "plots",       "sweep", "monte_carlo", "recordings"};
 const std::vector<std::string> kRunKeys = {"name", "description", "variants", "sets", "paper"};
 const std::vector<std::string> kMetricKinds = {"max_abs_error", "rms_error", "mean_abs_error", "max_abs",
                                                "min", "max", "mean", "any_abs_at_least",
                                                "max_norm_error", "rms_norm_error", "max_path_distance",
                                                "rms_path_distance"};  // in MetricKind's order
 const std::vector<std::string> kMetricKeys = {"name", "kind", "topic", "field", "fields", "reference", "reference_field",
-                                              "reference_fields", "unit", "description", "threshold", "scale", "window"};
-const std::vector<std::string> kPlotKinds = {"time", "error", "xy"};
+                                              "reference_fields", "unit", "description", "threshold", "scale", "window", "worst"};
+const std::vector<std::string> kPlotKinds = {"time", "error", "xy", "box", "scatter"};  // in PlotKind's order
 const std::vector<std::string> kPlotKeys = {"name", "kind", "title", "topic", "field", "fields", "labels", "reference",
                                             "reference_field", "reference_fields", "reference_label", "x_field", "y_field", "runs",
                                             "xlabel", "ylabel", "unit", "window"};
 const std::vector<std::string> kWindowKeys = {"from", "to"};
 
-bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+using experiment_yaml::contains;
+using experiment_yaml::safe_name;
+using experiment_yaml::where_of;
 
-ExperimentWhere where_of(const std::string& file, const YAML::Node& n) {
-  SourceLocation l = location_of(file, n);
-  return {l.line, l.column};
-}
-
-// A name that is also a file or folder name and a CSV column: no separators, quotes or spaces.
-bool safe_name(const std::string& s) {
-  if (s.empty() || s[0] == '.' || s[0] == '-') return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-  });
-}
-
-class Parser {
+class Parser : public experiment_yaml::ExperimentParser {
  public:
-  Parser(std::string file, Diagnostics& d) : file_(std::move(file)), diag_(d) {}
-
-  void error(const YAML::Node& at, const std::string& key, const std::string& message) {
-    diag_.error(location_of(file_, at), "", key, message);
-  }
-
-  std::string describe(const YAML::Node& n) {
-    if (!n.IsDefined() || n.IsNull()) return "nothing";
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
-    if (n.IsSequence()) return "a list";
-    return "a map";
-  }
-
-  bool string(const YAML::Node& n, const std::string& key, std::string& out) {
-    if (!n.IsScalar() || n.Scalar().empty()) {
-      error(n, key, "expected a non-empty string, found " + describe(n));
-      return false;
-    }
-    out = n.Scalar();
-    return true;
-  }
-
-  bool number(const YAML::Node& n, const std::string& key, double& out) {
-    if (n.IsScalar()) {
-      try {
-        out = n.as<double>();
-        if (std::isfinite(out)) return true;
-      } catch (const YAML::Exception&) {
-      }
-    }
-    error(n, key, "expected a number, found " + describe(n));
-    return false;
-  }
-
-  // A list of strings; a single string is a list of one.
-  bool strings(const YAML::Node& n, const std::string& key, std::vector<std::string>& out) {
-    out.clear();
-    if (n.IsScalar() && !n.Scalar().empty()) {
-      out.push_back(n.Scalar());
-      return true;
-    }
-    if (!n.IsSequence()) {
-      error(n, key, "expected a list of strings, found " + describe(n));
-      return false;
-    }
-    bool ok = true;
-    for (const auto& item : n) {
-      std::string s;
-      if (string(item, key, s)) out.push_back(s);
-      else ok = false;
-    }
-    return ok;
-  }
-
-  void check_keys(const YAML::Node& map, const std::string& ctx, const std::vector<std::string>& valid,
-                  const std::string& what) {
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      std::string key = it->first.Scalar();
-      if (!contains(valid, key)) error(it->first, ctx + key, "unknown key in " + what + "; " + valid_list(key, valid));
-    }
-  }
+  using ExperimentParser::ExperimentParser;
 
   void sets(const YAML::Node& n, const std::string& key, std::vector<std::string>& out) {
     if (!strings(n, key, out)) return;
@@ -231,6 +164,12 @@ class Parser {
     if (n["description"]) string(n["description"], ctx + "description", m.description);
     if (n["window"]) window(n["window"], ctx + "window", m.window);
     if (kind.empty() || !contains(kMetricKinds, kind)) return;
+    m.worst_is_min = m.kind == MetricKind::min;
+    std::string worst;
+    if (n["worst"] && string(n["worst"], ctx + "worst", worst)) {
+      if (worst != "min" && worst != "max") error(n["worst"], ctx + "worst", "unknown '" + worst + "'; " + valid_list(worst, {"min", "max"}));
+      m.worst_is_min = worst == "min";
+    }
 
     if (n["scale"]) number(n["scale"], ctx + "scale", m.scale);
     std::vector<std::string> error_kinds;
@@ -258,12 +197,13 @@ class Parser {
   void plot(const YAML::Node& n, const std::string& ctx, PlotSpec& p) {
     p.where = where_of(file_, n);
     record_where(n, p.key_where);
-    check_keys(n, ctx, kPlotKeys, "a plot");
     std::string kind = "time";
     if (n["kind"] && string(n["kind"], ctx + "kind", kind) && !contains(kPlotKinds, kind))
       error(n["kind"], ctx + "kind", "unknown plot kind '" + kind + "'; " + valid_list(kind, kPlotKinds));
     for (std::size_t i = 0; i < kPlotKinds.size(); ++i)
       if (kind == kPlotKinds[i]) p.kind = static_cast<PlotKind>(i);
+    if (p.kind == PlotKind::box || p.kind == PlotKind::scatter) return experiment_yaml::parse_study_plot(*this, n, ctx, p);
+    check_keys(n, ctx, kPlotKeys, "a plot");
     if (!n["topic"]) error(n, ctx + "topic", "missing: the recorded topic to draw");
     else if (string(n["topic"], ctx + "topic", p.topic) && p.topic[0] != '/')
       error(n["topic"], ctx + "topic", "a topic name starts with '/', found '" + p.topic + "'");
@@ -347,9 +287,6 @@ class Parser {
     }
   }
 
- private:
-  std::string file_;
-  Diagnostics& diag_;
 };
 
 }  // namespace
@@ -395,6 +332,7 @@ ExperimentSpec load_experiment(const std::string& path) {
     });
     if (x.runs.empty() && root["runs"].IsSequence()) p.error(root["runs"], "runs", "expected at least one run");
   }
+  experiment_yaml::parse_study(p, root, x);
   if (root["metrics"])
     p.entries(root["metrics"], "metrics", x.metrics,
               [&](const YAML::Node& n, const std::string& ctx, MetricSpec& m) { p.metric(n, ctx, m); });
@@ -430,14 +368,21 @@ ExperimentSpec load_experiment(const std::string& path) {
     }
   }
   if (root["plots"] && root["plots"].IsSequence()) {
+    // In a study a recording plot may also name single runs (hybrid-s0007).
+    std::vector<std::string> planned;
+    if (x.study.active()) planned = planned_run_names(x);
     std::size_t i = 0;
     for (const auto& n : root["plots"]) {
       if (!n.IsMap() || i >= x.plots.size()) continue;
       const PlotSpec& s = x.plots[i++];
+      if (s.kind == PlotKind::box || s.kind == PlotKind::scatter) continue;
       for (const auto& r : s.runs)
-        if (!contains(run_names, r))
-          p.error(n["runs"], "plots." + s.name + ".runs", "no run '" + r + "'; " + valid_list(r, run_names) + " (or all)");
+        if (!contains(run_names, r) && !std::binary_search(planned.begin(), planned.end(), r))
+          p.error(n["runs"], "plots." + s.name + ".runs",
+                  "no run '" + r + "'; " + valid_list(r, run_names) + " (or all" +
+                      (planned.empty() ? std::string(")") : "; or one run of the study, e.g. " + planned.front() + ")"));
     }
+    experiment_yaml::check_study_plots(p, root["plots"], x);
   }
   if (!diag.ok()) throw ExperimentError(diag.format());
   return x;

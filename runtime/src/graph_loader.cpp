@@ -225,19 +225,7 @@ void overlay_node(YAML::Node nodes, const std::string& name, const YAML::Node& c
 
 }  // namespace
 
-Definitions load_definitions(const std::string& path, Diagnostics& diag) {
-  Loader loader(diag);
-  Definitions defs;
-  std::set<std::string> stack;
-  loader.load_include(path, {path, 0, 0}, defs, stack);
-  return defs;
-}
-
-namespace {
-
-// The value a "${a.b}" scalar refers to in the definitions (following chains of references and
-// list indices); an undefined node when it names nothing (the binder reports that later).
-YAML::Node referenced(const Definitions& defs, const YAML::Node& n, int depth = 0) {
+YAML::Node resolve_reference(const Definitions& defs, const YAML::Node& n, int depth) {
   if (!n.IsScalar() || depth > 8) return n;
   const std::string& s = n.Scalar();
   if (s.size() < 4 || s.compare(0, 2, "${") != 0 || s.back() != '}') return n;
@@ -258,8 +246,18 @@ YAML::Node referenced(const Definitions& defs, const YAML::Node& n, int depth = 
     if (d == std::string::npos) break;
     start = d + 1;
   }
-  return referenced(defs, cur, depth + 1);
+  return resolve_reference(defs, cur, depth + 1);
 }
+
+Definitions load_definitions(const std::string& path, Diagnostics& diag) {
+  Loader loader(diag);
+  Definitions defs;
+  std::set<std::string> stack;
+  loader.load_include(path, {path, 0, 0}, defs, stack);
+  return defs;
+}
+
+namespace {
 
 // A map or list given by reference (${ref}) as one of references to each of its entries
 // (${ref.key}, ${ref.0}): a --set below it then changes this use only, the others still see the
@@ -287,7 +285,7 @@ YAML::Node with_set(const YAML::Node& node, const std::vector<std::string>& part
                     const Definitions& defs, std::string& error) {
   if (i == parts.size()) return value;
   YAML::Node cur = node;
-  const YAML::Node named = referenced(defs, node);
+  const YAML::Node named = resolve_reference(defs, node);
   if (node.IsScalar() && (named.IsMap() || named.IsSequence())) cur = referring_copy(node.Scalar(), named);
   const std::string& part = parts[i];
   if (cur.IsSequence()) {

@@ -83,6 +83,10 @@ GraphSpec load_graph(const std::string& path, const LoadOptions& options = {});
 // problems go to `diag`.
 Definitions load_definitions(const std::string& path, Diagnostics& diag);
 
+// What a "${a.b.0}" scalar names in the definitions, following chains of references (map keys and
+// list indices); `n` itself when it is no reference, an undefined node when it names nothing.
+YAML::Node resolve_reference(const Definitions& defs, const YAML::Node& n, int depth = 0);
+
 // "1ms", "0.2 s", "5" (seconds) -> ns; "10kHz", "100 Hz", "1000" -> period in ns. false on junk.
 bool parse_duration_ns(const std::string& text, std::int64_t& ns);
 bool parse_rate_period_ns(const std::string& text, std::int64_t& ns);

@@ -270,7 +270,9 @@ TEST(ExperimentCli, CosinesMetricsMatchClosedFormsAndTheRecordings) {
   EXPECT_NE(md.find("bogus"), std::string::npos) << "the child's error is quoted\n" << md;
   EXPECT_NE(md.find("| yes | no |"), std::string::npos) << md;
   EXPECT_EQ(slurp(out / "experiment.yaml"), slurp(kExperiments / "cosines.yaml"));
-  EXPECT_NE(slurp(out / "runs" / "base" / "servoflow.log").find("--domain 10"), std::string::npos);
+  const std::string log = slurp(out / "runs" / "base" / "servoflow.log");
+  EXPECT_EQ(log.rfind("# servoflow run ", 0), 0u) << "the equivalent command first\n" << log;
+  EXPECT_EQ(log.find("--domain"), std::string::npos) << "batched runs have no DDS participant\n" << log;
   for (const char* p : {"positions.png", "error.png", "phase.png"}) EXPECT_TRUE(is_png(out / p)) << p;
   EXPECT_NE(md.find("![error](error.png)"), std::string::npos);
 }

@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("--out,-o", exp.out_dir, "output folder: runs/<run>/ recordings, summary.csv, summary.md, <plot>.png")
       ->required();
   exp_cmd->add_option("--jobs,-j", exp.jobs, "runs at a time (default: the number of cores)")->check(CLI::PositiveNumber);
-  exp_cmd->add_option("--domain", exp.domain, "first DDS domain id; concurrent runs use domain .. domain+jobs-1 (default 0)")
+  exp_cmd->add_option("--domain", exp.domain,
+                      "first DDS domain id (process executor, --observe): concurrent runs use domain .. domain+jobs-1 (default 0)")
       ->check(CLI::Range(0, 232));
   // One value per flag, so `--set a=1 FILE` does not take FILE for a second override.
   exp_cmd->add_option("--set,-s", exp.sets, "override for every run, after the file's own: node.param=value (repeatable)")
@@ -135,6 +136,26 @@ int main(int argc, char** argv) {
   exp_cmd->add_flag("--keep-going,-k", exp.keep_going,
                     "exit 0 even when some runs failed (they still run to the end and are marked failed in the summary)");
   exp_cmd->add_flag("--no-progress", [&](std::int64_t) { exp.progress = false; }, "no progress line");
+  exp_cmd->add_option("--executor,-e", exp.executor,
+                      "local: batch workers, --jobs of them, each making run after run in one process (default); process: "
+                      "one `servoflow run` per run; slurm: a Slurm job array of batch workers")
+      ->check(CLI::IsMember({"local", "process", "slurm"}));
+  exp_cmd->add_option("--partition", exp.partition, "slurm: the partition (sbatch --partition)");
+  exp_cmd->add_option("--batch", exp.batch, "slurm: runs per array task (default 25)")->check(CLI::PositiveNumber);
+  exp_cmd->add_option("--poll", exp.poll_s, "slurm: seconds between looks at the queue (default 2)")->check(CLI::PositiveNumber);
+  exp_cmd->add_flag("--resume", exp.resume,
+                    "keep the runs that have a result made with today's settings (failed ones too) and make the others");
+  exp_cmd->add_option("--samples", exp.samples,
+                      "make only the first N Monte Carlo samples of the study (the same values as in the full study)")
+      ->check(CLI::PositiveNumber);
+  exp_cmd->add_flag("--retry-failed", exp.retry_failed, "with --resume: make the failed runs again as well");
+  exp_cmd->add_option("--recordings", exp.recordings,
+                      "which runs keep their CSVs: all | failed | none (default: the file's recordings:, else all, or "
+                      "failed for a study)")
+      ->check(CLI::IsMember({"all", "failed", "none"}));
+  exp_cmd->add_flag("--observe", exp.observe,
+                    "local: batched runs publish on DDS (worker i on --domain + i) for servoflow view, echo, record");
+  exp_cmd->add_flag("--worker", exp.worker, "internal: be a batch worker (run names on stdin)")->group("");
 
   servoflow::plot::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand("plot", "plot recorded topics (servoflow run --record DIR) to a PNG or SVG file");

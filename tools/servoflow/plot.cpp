@@ -205,7 +205,7 @@ void append_series(std::string& d, const Series& s, bool path) {
     d += '\n';
   };
   const std::size_t n = s.x.size();
-  if (n <= kMaxPoints) {
+  if (n <= kMaxPoints || s.points) {  // a scatter keeps every point
     for (std::size_t i = 0; i < n; ++i) point(i);
   } else if (path) {  // a path is not a function of its index's bucket: thin it evenly
     const std::size_t stride = (n + kMaxPoints - 1) / kMaxPoints;
@@ -240,16 +240,37 @@ std::string terminal_for(const std::string& out_file) {
   throw std::runtime_error("cannot plot to '" + out_file + "': the file name must end in .png or .svg");
 }
 
+// A box plot: candlesticks from each box's five quantiles, the median as a line, the worst as a point.
+std::string box_plot_command(const Figure& fig, const fs::path& data_file, std::string& d) {
+  for (std::size_t i = 0; i < fig.boxes.size(); ++i) {
+    const Box& b = fig.boxes[i];
+    d += std::to_string(i + 1);
+    for (double v : {b.p5, b.p25, b.p50, b.p75, b.p95, b.worst}) {
+      d += ' ';
+      put(d, v);
+    }
+    d += ' ' + quoted(b.label) + '\n';
+  }
+  const std::string f = path_literal(data_file.string());
+  return "set boxwidth 0.5\nset style fill solid 0.25 border\nset xrange [0.5:" + std::to_string(fig.boxes.size()) +
+         ".5]\nset xtics rotate by -30\nplot " + f + " using 1:3:2:6:5:xticlabels(8) with candlesticks whiskerbars 0.5 lw 1.5 lc rgb \"" +
+         kColors[0] + "\" title \"p5, p25-p75, p95\", \\\n     " + f +
+         " using 1:4:4:4:4 with candlesticks lw 2 lc rgb \"#000000\" title \"median\", \\\n     " + f +
+         " using 1:7 with points pt 2 ps 1.5 lc rgb \"" + kColors[1] + "\" title \"worst\"";
+}
+
 // The script lines for one figure; its data go to data_file.
 std::string figure_script(const Figure& fig, const std::string& out_file, const fs::path& data_file) {
   std::string d, plot_cmd;
+  if (!fig.boxes.empty()) plot_cmd = box_plot_command(fig, data_file, d);
   int index = 0, color = 0;
   for (const Series& s : fig.series) {
     if (s.x.empty()) continue;  // gnuplot refuses an empty index
     append_series(d, s, fig.equal_axes);
     plot_cmd += std::string(plot_cmd.empty() ? "plot " : ", \\\n     ") + path_literal(data_file.string()) + " index " +
-                std::to_string(index++) + " using 1:2 with lines ";
-    if (s.dashed) plot_cmd += "lw 2 dt 2 lc rgb \"#000000\"";
+                std::to_string(index++) + (s.points ? " using 1:2 with points pt 7 ps 0.7 " : " using 1:2 with lines ");
+    if (s.points) plot_cmd += std::string("lc rgb \"") + kColors[color++ % 10] + "\"";
+    else if (s.dashed) plot_cmd += "lw 2 dt 2 lc rgb \"#000000\"";
     else plot_cmd += std::string("lw 1.6 lc rgb \"") + kColors[color++ % 10] + "\"";
     plot_cmd += " title " + quoted(s.label);
   }
@@ -267,7 +288,7 @@ std::string figure_script(const Figure& fig, const std::string& out_file, const 
   gp += "set grid\nset key outside right top\nset mxtics\nset mytics\n";
   gp += "set format y \"%g\"\n";
   if (fig.equal_axes) gp += "set size ratio -1\n";
-  else gp += "set autoscale xfix\n";  // time axes end where the data end
+  else if (fig.boxes.empty() && !(fig.series.size() && fig.series[0].points)) gp += "set autoscale xfix\n";  // time axes end where the data end
   gp += plot_cmd + "\nunset output\nreset\n";
   return gp;
 }

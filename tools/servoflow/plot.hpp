@@ -17,11 +17,20 @@ struct Series {
   std::string label;
   std::vector<double> x, y;
   bool dashed = false;  // references
+  bool points = false;  // a scatter: points, not lines
+};
+
+// One distribution of a box plot: whiskers p5..p95, the box p25..p75, a line at the median, a
+// mark at the worst value.
+struct Box {
+  std::string label;
+  double p5 = 0, p25 = 0, p50 = 0, p75 = 0, p95 = 0, worst = 0;
 };
 
 struct Figure {
   std::string title, xlabel, ylabel;
   std::vector<Series> series;
+  std::vector<Box> boxes;   // a box plot (then no series)
   bool equal_axes = false;  // paths: one metre is as long on both axes
 };
 

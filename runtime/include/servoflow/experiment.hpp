@@ -16,6 +16,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace servoflow {
@@ -72,6 +73,8 @@ struct MetricSpec {
   std::string description;
   double threshold = 0;                       // any_abs_at_least
   double scale = 1;                           // every value is multiplied by it (e.g. 100: m -> cm)
+  bool worst_is_min = false;                  // a study's "worst" is the largest value, or (worst: min,
+                                              // the default for kind min) the smallest
   TimeWindow window;
   ExperimentWhere where;                      // of the metric's entry
   std::map<std::string, ExperimentWhere> key_where;  // of each key's value
@@ -87,9 +90,11 @@ struct RunSpec {
 };
 
 enum class PlotKind {
-  time,   // fields of topic against t, one line per run and field
-  error,  // reference - measured against t (the metrics' join)
-  xy      // y_field against x_field of topic (a path, e.g. x-z of a task-space topic)
+  time,    // fields of topic against t, one line per run and field
+  error,   // reference - measured against t (the metrics' join)
+  xy,      // y_field against x_field of topic (a path, e.g. x-z of a task-space topic)
+  box,     // studies: a metric's distribution per case (p5, p25, p50, p75, p95 and the worst)
+  scatter  // studies: a metric against a study parameter, one point per run, a colour per case
 };
 const char* plot_kind_name(PlotKind kind);
 
@@ -104,12 +109,56 @@ struct PlotSpec {
   std::vector<std::string> reference_fields;
   std::string reference_label = "reference";  // its legend (plus the field's label)
   std::string x_field, y_field;          // xy
-  std::vector<std::string> runs;         // empty = every run
+  std::string metric;                    // box, scatter
+  std::string parameter;                 // scatter: a key of the study's sweep or monte_carlo
+  std::vector<std::string> runs;         // empty = every run; box, scatter: the cases drawn
   std::string xlabel, ylabel, unit;      // axis text; unit is appended as " [unit]"
   TimeWindow window;
   ExperimentWhere where;
   std::map<std::string, ExperimentWhere> key_where;
 };
+
+// Studies (docs/experiments.md, "Studies"): `sweep:` gives --set keys lists or ranges of values
+// (every combination, or zipped), `monte_carlo:` draws values from distributions, one set per
+// sample; both apply to every listed run (a "case"), the samples the same for every case, so the
+// cases are compared on the same plants.
+enum class StudyDistribution { uniform, normal, log_uniform };
+
+struct RandomParameter {           // monte_carlo.parameters.<key>
+  std::string key;                 // a --set key: node.param[.sub|.index] or definition.key[...]
+  std::vector<std::string> with;   // more keys given the same draw (relative: the same factor)
+  StudyDistribution distribution = StudyDistribution::uniform;
+  bool relative = false;           // the draw is a factor of each key's nominal value
+  double a = 0, b = 0;             // uniform, log_uniform: from, to; normal: mean, std (factors if relative)
+  bool mean_is_nominal = false;    // normal given std only: mean = the nominal value
+  double min = -std::numeric_limits<double>::infinity();  // normal: truncation, in the key's unit
+  double max = std::numeric_limits<double>::infinity();
+  ExperimentWhere where;           // of the key in the file
+};
+
+struct SweepParameter {            // sweep.parameters.<key>
+  std::string key;
+  std::vector<std::string> values; // each value as YAML text, in order
+  std::vector<double> numbers;     // the same as numbers, when they all are
+  bool relative = false;           // the values are factors of the nominal value
+  ExperimentWhere where;
+};
+
+struct StudySpec {
+  std::vector<SweepParameter> sweep;
+  bool zip = false;                // sweep.combine: zip (point i takes every list's i-th value)
+  std::size_t samples = 0;         // monte_carlo.samples (0: no Monte Carlo)
+  std::uint64_t seed = 0;
+  std::vector<RandomParameter> random;
+  ExperimentWhere where;           // of the study's first section
+  bool active() const { return !sweep.empty() || samples > 0; }
+  std::size_t points() const;      // sweep points (1 without a sweep)
+  std::vector<std::string> keys() const;  // sweep keys, then monte_carlo keys with their `with`
+};
+
+// Which runs keep their recorded CSVs once their metrics are computed (run.yaml, the log and the
+// metrics are always kept): a study of a thousand runs would otherwise fill gigabytes.
+enum class KeepRecordings { all, failed, none };
 
 struct ExperimentSpec {
   std::string file;                      // the experiment file as given
@@ -121,6 +170,8 @@ struct ExperimentSpec {
   std::vector<RunSpec> runs;
   std::vector<MetricSpec> metrics;
   std::vector<PlotSpec> plots;
+  StudySpec study;
+  KeepRecordings recordings = KeepRecordings::all;  // `recordings:`; default: failed for a study
 
   // "file:line:col: error: key 'key': message", the graph loader's format.
   std::string diagnostic(ExperimentWhere where, const std::string& key, const std::string& message) const;
@@ -128,6 +179,27 @@ struct ExperimentSpec {
 };
 
 ExperimentSpec load_experiment(const std::string& path);
+
+// One run as the runners make it: a listed run, or, in a study, one sweep point and one sample of it.
+struct PlannedRun {
+  std::string name;                 // runs/<name>: the listed run's, + -p<point> + -s<sample> in a study
+  std::size_t run = 0;              // index into ExperimentSpec::runs (its "case")
+  std::string group;                // statistics group: the case, + -p<point> with a sweep and Monte Carlo
+  long point = -1, sample = -1;     // -1: no sweep / no Monte Carlo
+  std::vector<std::string> variants;  // the experiment's, then the run's
+  std::vector<std::string> sets;      // the experiment's, the run's, the study's values, the extra sets
+  std::vector<std::pair<std::string, std::string>> values;  // study key -> value (YAML text)
+};
+
+// Every run of the experiment, in file order (each case's points, each point's samples). For a
+// study it first checks every key against the graph as each case builds it (variants and sets
+// applied): a key that names no node, parameter or definition, an index past a list, or a
+// relative value whose nominal value is not a number is reported at the key's position in the
+// experiment file, with the valid choices; throws ExperimentError. Same file, same runs: every
+// value is a function of the file (and the seed) only.
+std::vector<PlannedRun> plan_runs(const ExperimentSpec& spec, const std::vector<std::string>& extra_sets);
+// The names plan_runs() gives, sorted, without looking at the graph.
+std::vector<std::string> planned_run_names(const ExperimentSpec& spec);
 
 struct MetricValue {
   bool ok = false;
