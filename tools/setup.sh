@@ -16,6 +16,7 @@ packages=(
   clang libclang-rt-14-dev   # the board protocol fuzz target (libFuzzer)
   libcpp-httplib-dev   # servoflow view's web server
   chromium             # servoflow view's test drives it headless
+  slurm-wlm munge      # the Slurm executor's test starts a single-node cluster (slurmctld, slurmd, munged)
 )
 # npm installs the view's plot library (uPlot) into the build tree. A machine that already has
 # Node.js with npm (from elsewhere than Debian) keeps it; Debian's npm would conflict with it.
