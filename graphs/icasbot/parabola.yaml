@@ -146,6 +146,7 @@ nodes:
       platform: ${platform}
       motors: ${motors}
       plant_mismatch: 1.0
+      motor_mismatch: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]  # per motor, times plant_mismatch (robustness.yaml varies them)
       substep: 5.0e-4          # 2 substeps per tick: tracking within 1e-5 m of 0.2 ms substeps, tensions within 0.01 N
       counts_per_rev: ${encoders.counts_per_rev}
       load_cell_noise_std: ${load_cells.noise_std}

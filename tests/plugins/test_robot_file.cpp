@@ -43,6 +43,11 @@ TEST(RobotFile, TheEmulatedRigBindsTheRobotFileLikeTheGraphsPlant) {
   int compared = 0;
   for (const auto& e : bound.entries()) {
     if (e.key == "substep") continue;  // a simulation setting (the emulator's --substep), not the robot's
+    if (e.key == "motor_mismatch") {    // a study's per-motor spread: listed in the graph for --set, all 1
+      EXPECT_EQ(e.default_text, "[]") << "the rig: 1 for every motor";
+      EXPECT_EQ(*plant->find(e.key), "[1, 1, 1, 1, 1, 1]");
+      continue;
+    }
     const std::string* sim = plant->find(e.key);
     ASSERT_NE(sim, nullptr) << e.key;
     EXPECT_EQ(e.default_text, *sim) << e.key;
