@@ -15,11 +15,14 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
+#include <arpa/inet.h>
 #include <unistd.h>
 #include <deque>
 #include <map>
@@ -28,6 +31,8 @@
 
 #include "servoflow_msgsPubSubTypes.h"
 #include "servoflow_msgsTypeObject.h"
+#include "security.hpp"
+#include "transport_qos.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -42,6 +47,24 @@ std::int64_t realtime_ns() {
   timespec ts;
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+std::int64_t monotonic_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+eprosima::fastrtps::Duration_t duration_of(std::int64_t ns) {
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000));
+}
+
+// Realtime freshness across processes: the writer offers, and the reader requests, a deadline
+// and a MANUAL_BY_TOPIC lease of the bound (docs/safety.md). MANUAL_BY_TOPIC: each write asserts
+// liveliness, so a writer that is alive but hung loses it too (AUTOMATIC would not notice).
+template <class Qos> void set_freshness(Qos& q, const QosSpec& spec) {
+  if (spec.deadline_ns <= 0) return;
+  q.deadline().period = duration_of(spec.deadline_ns);
+  q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = duration_of(spec.deadline_ns);
 }
 
 template <class Vec, class Seq> void to_seq(const Vec& v, Seq& out) {
@@ -99,31 +122,6 @@ void set_unit(msg::ActuatorCommand& d, const std::string& unit) { d.unit(unit.su
 template <class W> void set_unit(W&, const std::string&) {}
 
 constexpr int kWriterHistory = 256;
-
-fdds::DataWriterQos writer_qos(fdds::Publisher* pub, const QosSpec& q) {
-  fdds::DataWriterQos w = pub->get_default_datawriter_qos();
-  w.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  w.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
-  // The writer keeps more than the graph's depth so a reliable observer (servoflow record) can
-  // have a sample repaired after a loss; readers in the graph still see only their own depth.
-  w.history().depth = std::max(q.depth, q.writer_history > 0 ? q.writer_history : kWriterHistory);
-  w.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  // Heartbeats every 50 ms (default 3 s): a reliable reader that lost a packet asks for it while
-  // the writer still has it in its history.
-  w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
-  w.data_sharing().off();
-  return w;
-}
-
-fdds::DataReaderQos reader_qos(fdds::Subscriber* sub, const QosSpec& q) {
-  fdds::DataReaderQos r = sub->get_default_datareader_qos();
-  r.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  r.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
-  r.history().depth = q.depth;
-  r.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  r.data_sharing().off();
-  return r;
-}
 
 // A writer with no matched reader skips serialisation: nobody can observe the sample (durability
 // is volatile), and it keeps a lockstep run fast. The match count comes from the listener, so the
@@ -184,7 +182,11 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
  public:
   TypedReader(fdds::Subscriber* sub, fdds::Topic* topic, const QosSpec& qos) : sub_(sub), keep_last_(!qos.keep_all) {
     depth_ = static_cast<std::size_t>(qos.depth);
-    reader_ = sub->create_datareader(topic, reader_qos(sub, qos), this, fdds::StatusMask::data_available());
+    // Each mask from fresh temporaries: StatusMask::operator<< modifies its left operand.
+    fdds::StatusMask mask = fdds::StatusMask::data_available();
+    mask << fdds::StatusMask::subscription_matched();
+    if (qos.deadline_ns > 0) mask << fdds::StatusMask::requested_deadline_missed() << fdds::StatusMask::liveliness_changed();
+    reader_ = sub->create_datareader(topic, reader_qos(sub, qos), this, mask);
     if (!reader_) throw std::runtime_error("DDS: cannot create a reader for " + topic->get_name());
   }
   ~TypedReader() override {
@@ -204,14 +206,19 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
       s.slot.stamp_ns = wire.header().stamp_ns();
       s.meta.publish_ns = wire.header().publish_ns();
       s.meta.receive_ns = realtime_ns();
-      std::string src = wire.header().source().to_string();
-      std::snprintf(s.meta.source, sizeof s.meta.source, "%s", src.c_str());
+      s.meta.receive_mono_ns = monotonic_ns();
+      last_receive_.store(s.meta.receive_mono_ns, std::memory_order_relaxed);
+      std::snprintf(s.meta.source, sizeof s.meta.source, "%s", wire.header().source().c_str());
       from_wire(wire, s.slot.value);
-      std::lock_guard<std::mutex> lock(mutex_);
-      queue_.push_back(std::move(s));
-      // keep-all is bounded too: a consumer this far behind has lost (its sequence check says so).
-      const std::size_t cap = keep_last_ ? std::max<std::size_t>(depth_, 1) : kMaxQueued;
-      if (queue_.size() > cap) queue_.pop_front();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        queue_.push_back(std::move(s));
+        // keep-all is bounded too: a consumer this far behind has lost (its sequence check says so).
+        const std::size_t cap = keep_last_ ? std::max<std::size_t>(depth_, 1) : kMaxQueued;
+        if (queue_.size() > cap) queue_.pop_front();
+      }
+      // After unlocking: a waiter woken while the lock is still held would only block on it again
+      // (a second wake-up per sample, on a machine where wake-ups are the cost of a hop).
       cv_.notify_all();
     }
   }
@@ -241,6 +248,25 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
     reader_->get_subscription_matched_status(st);
     return st.current_count;
   }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& st) override {
+    matched_.store(st.current_count, std::memory_order_relaxed);
+  }
+  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& st) override {
+    deadline_missed_.store(st.total_count, std::memory_order_relaxed);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& st) override {
+    alive_.store(st.alive_count, std::memory_order_relaxed);
+    not_alive_.store(st.not_alive_count, std::memory_order_relaxed);
+  }
+  ReaderHealth health() const override {
+    ReaderHealth h;
+    h.last_receive_mono_ns = last_receive_.load(std::memory_order_relaxed);
+    h.deadline_missed = deadline_missed_.load(std::memory_order_relaxed);
+    h.alive_writers = alive_.load(std::memory_order_relaxed);
+    h.not_alive_writers = not_alive_.load(std::memory_order_relaxed);
+    h.matched_writers = matched_.load(std::memory_order_relaxed);
+    return h;
+  }
 
  private:
   static void assign(SlotBase& dst, const Slot<T>& src) {
@@ -261,6 +287,8 @@ template <class T> class TypedReader : public TopicReader, public fdds::DataRead
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Entry> queue_;
+  std::atomic<std::int64_t> last_receive_{0}, deadline_missed_{0};
+  std::atomic<int> alive_{0}, not_alive_{0}, matched_{0};
 };
 
 class DdsSync : public SyncChannel, public fdds::DataReaderListener {
@@ -271,6 +299,9 @@ class DdsSync : public SyncChannel, public fdds::DataReaderListener {
     w.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
     w.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     w.history().depth = 1;
+    // A token sent before the peer's reader knew this writer is dropped there and repaired at the
+    // next heartbeat: 50 ms instead of Fast DDS's 3 s (seen as 3 s starts).
+    w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
     // Off like every other endpoint: a token sent by data-sharing was seen lost ("Failed to open
     // segment") and left one process waiting at the barrier while the other started.
     w.data_sharing().off();
@@ -305,8 +336,7 @@ class DdsSync : public SyncChannel, public fdds::DataReaderListener {
     while (r->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
-      long long& v = heard_[t.process().to_string()];
-      v = std::max<long long>(v, t.tick());
+      heard_[t.process().to_string()] = t.tick();  // the latest: ready (0), then how it ended (< 0)
     }
   }
 
@@ -420,17 +450,19 @@ struct Transport::Impl {
   }
 };
 
-Transport::Transport(int domain, const std::string& participant_name, bool discovery) : impl_(std::make_unique<Impl>()) {
-  static std::once_flag types_once;
-  std::call_once(types_once, [] { registerservoflow_msgsTypes(); });  // type objects for tools
-  fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
-  pqos.name(participant_name);
-  // A shorter announcement period bounds how long a late joiner (a monitor, a second process) waits.
+namespace {
+
+// The default announcement period is 3 s: a late joiner (a monitor, a second process) then waits
+// for it. 200 ms bounds that.
+void tune_announcements(fdds::DomainParticipantQos& pqos) {
   pqos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(0, 200000000);
-  // UDP only, no shared memory: a SIGKILLed process leaves SHM ports and segments behind whose
-  // locks then stall or break discovery for later processes (seen here as one-way discovery
-  // after killed test runs); UDP loopback costs about the same per hop on this machine.
+}
+
+// UDP only, no shared memory: a SIGKILLed process leaves SHM ports and segments behind whose
+// locks then stall or break discovery for later processes (seen here as one-way discovery
+// after killed test runs); UDP loopback costs about the same per hop on this machine.
+void select_transport(fdds::DomainParticipantQos& pqos) {
   pqos.transport().use_builtin_transports = false;
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   // The default socket buffer (212 kB) overflows when a starved process catches up on a burst of
@@ -438,14 +470,117 @@ Transport::Transport(int domain, const std::string& participant_name, bool disco
   udp->receiveBufferSize = 4u << 20;
   udp->sendBufferSize = 1u << 20;
   pqos.transport().user_transports.push_back(udp);
+}
+
+// Discovery through servers (unicast) instead of multicast. The server's GUID prefix is the one
+// `fastdds discovery -i 0` uses, so that tool and `servoflow discovery` are interchangeable.
+void use_discovery_servers(fdds::DomainParticipantQos& pqos, const std::vector<std::string>& servers, bool super_client) {
+  if (servers.empty()) return;
+  auto& dc = pqos.wire_protocol().builtin.discovery_config;
+  dc.discoveryProtocol = super_client ? eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT
+                                      : eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  // The client pings its servers every 450 ms by default until they answer; 100 ms matches a
+  // graph in ~0.2 s instead of ~1 s.
+  dc.discoveryServer_client_syncperiod = eprosima::fastrtps::Duration_t(0, 100000000);
+  for (std::size_t i = 0; i < servers.size(); ++i) {
+    DiscoveryServerAddress a = parse_discovery_server(servers[i]);
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    eprosima::fastrtps::rtps::Locator_t loc;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, a.ip);
+    loc.port = a.port;
+    server.metatrafficUnicastLocatorList.push_back(loc);
+    server.ReadguidPrefix(discovery_server_prefix(a.id).c_str());
+    dc.m_DiscoveryServers.push_back(server);
+  }
+}
+
+// DDS Security (builtin plugins): authentication by the identity's certificate, access control
+// by the signed governance and permissions, AES-GCM for what the governance protects.
+void add_security(fdds::DomainParticipantQos& pqos, const NetworkConfig& net) {
+  if (net.security_dir.empty()) return;
+  const Credentials c = check_credentials(net.security_dir, net.identity);
+  auto& p = pqos.properties().properties();
+  auto uri = [](const std::string& f) { return "file://" + f; };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(c.identity_ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(c.certificate));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(c.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(c.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(c.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(c.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace
+
+fdds::DataWriterQos writer_qos(fdds::Publisher* pub, const QosSpec& q) {
+  fdds::DataWriterQos w = pub->get_default_datawriter_qos();
+  w.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  w.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  // The writer keeps more than the graph's depth so a reliable observer (servoflow record) can
+  // have a sample repaired after a loss; readers in the graph still see only their own depth.
+  w.history().depth = std::max(q.depth, q.writer_history > 0 ? q.writer_history : kWriterHistory);
+  w.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // Heartbeats every 50 ms (default 3 s): a reliable reader that lost a packet asks for it while
+  // the writer still has it in its history.
+  w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  w.data_sharing().off();
+  set_freshness(w, q);
+  if (q.deadline_ns > 0) w.liveliness().announcement_period = duration_of(std::max<std::int64_t>(q.deadline_ns / 2, 1'000'000));
+  return w;
+}
+
+fdds::DataReaderQos reader_qos(fdds::Subscriber* sub, const QosSpec& q) {
+  fdds::DataReaderQos r = sub->get_default_datareader_qos();
+  r.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  r.history().kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  r.history().depth = q.depth;
+  r.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  r.data_sharing().off();
+  set_freshness(r, q);
+  return r;
+}
+
+fdds::DomainParticipantQos participant_qos(const std::string& name, bool super_client, const NetworkConfig& net) {
+  fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
+  pqos.name(name);
+  tune_announcements(pqos);
+  select_transport(pqos);
+  use_discovery_servers(pqos, net.discovery_servers, super_client);
+  add_security(pqos, net);
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   pqos.properties().properties().emplace_back("servoflow.host", host, true);  // propagated to peers
+  return pqos;
+}
+
+
+std::string check_domain_id(long long domain) {
+  if (domain >= 0 && domain <= kMaxDomainId) return "";
+  return "DDS domain " + std::to_string(domain) + " is out of range: valid ids are 0.." + std::to_string(kMaxDomainId) +
+         " (Fast DDS's default port mapping has no ports for higher ids)";
+}
+
+Transport::Transport(int domain, const std::string& participant_name, bool discovery, const NetworkConfig& net)
+    : impl_(std::make_unique<Impl>()) {
+  if (std::string e = check_domain_id(domain); !e.empty()) throw std::runtime_error(e);
+  static std::once_flag types_once;
+  std::call_once(types_once, [] { registerservoflow_msgsTypes(); });  // type objects for tools
+  fdds::DomainParticipantQos pqos = participant_qos(participant_name, discovery, net);
   if (discovery) impl_->discovery = std::make_unique<DiscoveryListener>();
   // The listener gets discovery callbacks only: with data masks it would swallow readers' data.
-  impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      domain, pqos, impl_->discovery.get(), fdds::StatusMask::none());
-  if (!impl_->participant) throw std::runtime_error("DDS: cannot create a participant on domain " + std::to_string(domain));
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantFactoryQos fq, deferred;
+  factory->get_qos(fq);
+  deferred = fq;
+  deferred.entity_factory().autoenable_created_entities = !net.defer_start;
+  factory->set_qos(deferred);
+  impl_->participant = factory->create_participant(domain, pqos, impl_->discovery.get(), fdds::StatusMask::none());
+  factory->set_qos(fq);
+  if (!impl_->participant)
+    throw std::runtime_error("DDS: cannot create a participant on domain " + std::to_string(domain) +
+                             (net.security_dir.empty() ? "" : " with the credentials '" + net.identity + "' of " + net.security_dir));
   for (fdds::TypeSupport ts : {fdds::TypeSupport(new msg::JointStatePubSubType()),
                               fdds::TypeSupport(new msg::TaskStatePubSubType()),
                               fdds::TypeSupport(new msg::ActuatorCommandPubSubType()),
@@ -463,6 +598,11 @@ Transport::~Transport() {
     impl_->participant->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
   }
+}
+
+void Transport::start() {
+  if (!impl_->participant->is_enabled() && impl_->participant->enable() != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("DDS: cannot enable the participant");
 }
 
 std::string Transport::dds_topic_name(const std::string& topic) { return "sf" + topic; }
@@ -483,6 +623,15 @@ bool Transport::message_type_of(const std::string& type_name, MessageType& out) 
 
 std::vector<DiscoveredEndpoint> Transport::discovered() const {
   return impl_->discovery ? impl_->discovery->snapshot() : std::vector<DiscoveredEndpoint>{};
+}
+
+std::string Transport::writers_of(const std::string& topic) const {
+  std::string out;
+  for (const auto& e : discovered())
+    if (e.writer && e.topic == dds_topic_name(topic))
+      out += (out.empty() ? "" : ", ") + (e.participant.empty() ? e.guid : e.participant) + " @ " +
+             (e.host.empty() ? "unknown host" : e.host);
+  return out;
 }
 
 std::string Transport::dds_type_name(MessageType type) {

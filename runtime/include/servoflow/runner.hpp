@@ -31,10 +31,12 @@ struct RunOptions : GraphOptions {
   std::string mode;                     // "" = the graph's clock.mode; else lockstep | realtime
   double duration_s = -1;               // < 0 = the graph's clock.duration
   int domain = -1;                      // < 0 = the graph's domain
+  std::vector<std::string> discovery_servers;  // IPv4[:PORT]; empty = the graph's discovery: key
+  std::string security_dir;             // servoflow security init folder; "" = the graph's security: key
   bool progress = true;                 // simulated time, real-time factor, ETA (only on a terminal)
   bool realtime_fifo = false;           // SCHED_FIFO for the executor thread
   bool lock_memory = false;             // mlockall
-  int cpu = -1;                         // pin the executor thread
+  int cpu = -1;                         // realtime: pin the executor thread; lockstep: the whole process
   std::string command_line;             // for run.yaml
   // false: no DDS participant at all, nothing published (a lockstep run of the whole graph in one
   // process that nobody watches, as the batched experiment runner makes them). Refused with
@@ -48,6 +50,7 @@ struct GroupStats {
   double rate_hz = 0;
   std::int64_t ticks = 0;
   std::int64_t overruns = 0;            // realtime: a tick finished after the group's next deadline
+  std::int64_t skipped = 0;             // realtime: ticks not run because the loop was a whole tick late
   double jitter_mean_us = 0, jitter_p99_us = 0, jitter_max_us = 0;  // start lateness
 };
 
@@ -57,6 +60,7 @@ struct RunReport {
   bool interrupted = false;             // by SIGINT or SIGTERM (the exit code stays 0)
   double simulated_s = 0;
   double wall_s = 0;
+  double longest_gap_ms = 0;            // realtime: the longest wall time between two executed instants
   std::vector<GroupStats> groups;
 };
 
