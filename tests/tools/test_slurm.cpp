@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,8 @@ namespace {
 const fs::path kDir = fs::path(SERVOFLOW_SOURCE_DIR) / "tests" / "tools";
 const fs::path kStudy = kDir / "experiments" / "cosines_study.yaml";
 const fs::path kCluster = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / "slurm_cluster";
+// A study that has not ended by then is killed (exit 137) rather than hanging the suite.
+constexpr std::chrono::milliseconds kTimeout{120000};
 
 class SlurmExecutor : public ::testing::Test {
  protected:
@@ -60,10 +63,13 @@ class SlurmExecutor : public ::testing::Test {
     std::vector<std::string> args{"experiment", kStudy.string(), "--out", out.string(), "--samples", "20", "--no-progress"};
     args.insert(args.end(), extra.begin(), extra.end());
     Child c(args, (out.string() + ".stdout"));
-    const int rc = c.wait();
+    const int rc = c.wait(kTimeout);
     if (err) *err = c.err();
     return rc;
   }
+
+  void forty_run_study();
+  void dead_task();
 
   static bool started_;
   static std::string why_;
@@ -72,7 +78,20 @@ class SlurmExecutor : public ::testing::Test {
 bool SlurmExecutor::started_ = false;
 std::string SlurmExecutor::why_;
 
-TEST_F(SlurmExecutor, FortyRunStudyGivesTheLocalSummaryAndResumes) {
+// One test, in two parts: ctest starts each test in a process of its own and in parallel, and
+// two of them would start two clusters on the same ports and folder.
+TEST_F(SlurmExecutor, StudiesGiveTheLocalSummaryResumeAndReportDeadTasks) {
+  {
+    SCOPED_TRACE("a 40-run study, then --resume");
+    forty_run_study();
+  }
+  {
+    SCOPED_TRACE("a task that dies");
+    dead_task();
+  }
+}
+
+void SlurmExecutor::forty_run_study() {
   const fs::path local = out_dir("slurm_local"), slurm = out_dir("slurm_study");
   std::string err;
   ASSERT_EQ(experiment(local, {"--jobs", "2"}, &err), 0) << err;
@@ -98,7 +117,7 @@ int scontrol(const std::vector<std::string>& args) {
   return c.wait();
 }
 
-TEST_F(SlurmExecutor, ATaskThatDiesIsReportedAndResumeMakesItsRuns) {
+void SlurmExecutor::dead_task() {
   const fs::path out = out_dir("slurm_dies"), local = out_dir("slurm_dies_local");
   const fs::path copy = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / "slurm_dies.yaml";
   std::string study = slurp(kStudy);
@@ -113,7 +132,7 @@ TEST_F(SlurmExecutor, ATaskThatDiesIsReportedAndResumeMakesItsRuns) {
     a.insert(a.end(), {"--partition", "nosuchpartition"});
     return a;
   }());
-  EXPECT_EQ(refused.wait(), 1);
+  EXPECT_EQ(refused.wait(kTimeout), 1);
   EXPECT_NE(refused.err().find("sbatch failed (exit 1): sbatch: error: invalid partition specified: nosuchpartition"), std::string::npos)
       << refused.err();
 
@@ -130,7 +149,7 @@ TEST_F(SlurmExecutor, ATaskThatDiesIsReportedAndResumeMakesItsRuns) {
   ASSERT_TRUE(dies.wait_for("submitted Slurm job")) << dies.err();
   fs::remove(copy);
   ASSERT_EQ(scontrol({"update", "nodename=" + node, "state=resume"}), 0);
-  EXPECT_EQ(dies.wait(), 1);
+  EXPECT_EQ(dies.wait(kTimeout), 1);
   EXPECT_NE(dies.err().find("no result: Slurm task "), std::string::npos) << dies.err();
   EXPECT_NE(dies.err().find("_1 ended FAILED"), std::string::npos) << "task 1 holds the 4th run\n" << dies.err();
   EXPECT_NE(dies.err().find("(--resume submits it again)"), std::string::npos) << dies.err();
@@ -143,10 +162,10 @@ TEST_F(SlurmExecutor, ATaskThatDiesIsReportedAndResumeMakesItsRuns) {
     a.push_back("--resume");
     return a;
   }());
-  EXPECT_EQ(again.wait(), 0) << again.err();
+  EXPECT_EQ(again.wait(kTimeout), 0) << again.err();
   EXPECT_NE(again.err().find("resume: 0 of 4 runs kept"), std::string::npos) << again.err();
   Child here(std::vector<std::string>{"experiment", copy.string(), "--out", local.string(), "--samples", "2", "--no-progress"});
-  EXPECT_EQ(here.wait(), 0) << here.err();
+  EXPECT_EQ(here.wait(kTimeout), 0) << here.err();
   EXPECT_EQ(slurp(out / "summary.csv"), slurp(local / "summary.csv"));
 }
 
