@@ -2,8 +2,9 @@
 // cost of one in-process hop through the executor, and one hop between two processes over the
 // project's DDS transport. Prints medians and p99; asserts nothing.
 //
-//   build/bin/bench_runtime [--repeat N] [--only split|hop]
+//   build/bin/bench_runtime [--repeat N] [--only split|hop|hopx]
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,6 +27,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include <condition_variable>
+#include <map>
 #include <deque>
 #include <mutex>
 
@@ -49,6 +51,14 @@ double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
 }
+
+long csw() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_nvcsw + u.ru_nivcsw;
+}
+
+double g_csw = 0;  // context switches per round trip of the last hop measured (ping process)
 
 RunReport run_once(const std::string& graph, int domain, std::vector<std::string> sets = {}) {
   RunOptions o;
@@ -214,6 +224,7 @@ double cross_process_hop(int domain, int samples, const std::string& security_di
   // what is sent before the reader on the other side has matched).
   for (s.seq = 1000000; !(in->wait(std::chrono::milliseconds(20)) && in->take_latest(r));) out->write(s);
   std::vector<double> hop_us;
+  long c0 = csw();
   for (int i = 0; i < samples + 200; ++i) {
     s.seq = static_cast<std::uint64_t>(i + 1);
     auto t0 = Clock::now();
@@ -232,6 +243,7 @@ double cross_process_hop(int domain, int samples, const std::string& security_di
     double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / 2.0;
     if (i >= 200) hop_us.push_back(us);  // the first 200 warm up caches and history
   }
+  g_csw = static_cast<double>(csw() - c0) / (samples + 200);
   waitpid(echo, nullptr, 0);
   std::printf("cross-process hop, %s (reliable, ping-pong / 2): median %.1f us, p99 %.1f us over %d samples\n", label,
               median(hop_us), percentile(hop_us, 0.99), samples);
@@ -241,6 +253,7 @@ double cross_process_hop(int domain, int samples, const std::string& security_di
 // --- raw Fast DDS ping-pong with the transport's own QoS functions, no servoflow in between ----
 
 namespace fdds = eprosima::fastdds::dds;
+bool g_work = false;  // RawSide's listener also does what TypedReader's does per sample
 
 // One side of the raw ping-pong: a participant with the transport's participant QoS, a writer
 // and a reader with its writer/reader QoS. The listener queues the received sequence numbers and
@@ -278,6 +291,28 @@ class RawSide : public fdds::DataReaderListener {
         w_->write(&in);
         continue;
       }
+      if (g_work) {
+        Work e;
+        e.slot.seq = in.header().seq();
+        e.slot.stamp_ns = in.header().stamp_ns();
+        e.pub = in.header().publish_ns();
+        timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        e.rx = ts.tv_nsec;
+        clock_gettime(CLOCK_MONOTONIC, &ts);
+        e.rx_mono = ts.tv_nsec;
+        std::snprintf(e.source, sizeof e.source, "%s", in.header().source().c_str());
+        e.slot.value.value.resize(static_cast<int>(in.value().size()));
+        for (std::size_t i = 0; i < in.value().size(); ++i) e.slot.value.value[static_cast<int>(i)] = in.value()[i];
+        {
+          std::lock_guard<std::mutex> lock(m_);
+          wq_.push_back(e);
+          if (wq_.size() > 1) wq_.pop_front();
+          q_.push_back(in.header().seq());
+        }
+        cv_.notify_all();
+        continue;
+      }
       std::lock_guard<std::mutex> lock(m_);
       q_.push_back(in.header().seq());
       cv_.notify_one();
@@ -312,6 +347,12 @@ class RawSide : public fdds::DataReaderListener {
   std::mutex m_;
   std::condition_variable cv_;
   std::deque<std::uint64_t> q_;
+  struct Work {
+    Slot<ActuatorCommand> slot;
+    std::int64_t pub = 0, rx = 0, rx_mono = 0;
+    char source[32] = {};
+  };
+  std::deque<Work> wq_;
 };
 
 [[noreturn]] void raw_echo_main(int domain, int samples, bool in_listener) {
@@ -332,13 +373,14 @@ class RawSide : public fdds::DataReaderListener {
 }
 
 double raw_hop(int domain, int samples, bool in_listener) {
-  pid_t echo = spawn_role(in_listener ? "raw-echo-listener" : "raw-echo", domain, samples);
+  pid_t echo = spawn_role(in_listener ? "raw-echo-listener" : g_work ? "raw-echo-work" : "raw-echo", domain, samples);
   double result = -1;
   {
     RawSide side(domain, "bench-raw-ping", "sf/bench/pong", "sf/bench/ping", false);
     while (!side.matched()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     for (std::uint64_t s = 1000000; side.next(std::chrono::milliseconds(20)) == 0;) side.send(s);
     std::vector<double> hop_us;
+    long c0 = csw();
     bool ok = true;
     for (int i = 0; i < samples + 200 && ok; ++i) {
       const std::uint64_t seq = static_cast<std::uint64_t>(i + 1);
@@ -348,6 +390,7 @@ double raw_hop(int domain, int samples, bool in_listener) {
       while (ok && got != seq) ok = (got = side.next(std::chrono::seconds(2))) != 0;
       if (i >= 200) hop_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / 2.0);
     }
+    g_csw = static_cast<double>(csw() - c0) / (samples + 200);
     if (ok) {
       result = median(hop_us);
       std::printf("raw Fast DDS hop, same QoS, %s (ping-pong / 2): median %.1f us, p99 %.1f us over %d samples\n",
@@ -360,6 +403,23 @@ double raw_hop(int domain, int samples, bool in_listener) {
   kill(echo, SIGTERM);
   waitpid(echo, nullptr, 0);
   return result;
+}
+
+// --only hopx: rounds of raw, servoflow, and raw with servoflow's listener work added (arrival
+// times, writer's name, a queued Slot entry, notify after unlock), interleaved so that an order or
+// load effect hits every variant; with the ping process's context switches per round trip.
+void bench_hop_decompose(int rounds, int samples) {
+  const int domain = 232;
+  std::map<std::string, std::vector<double>> us, sw;
+  for (int r = 0; r < rounds; ++r) {
+    g_work = false;
+    us["raw"].push_back(raw_hop(domain, samples, false)); sw["raw"].push_back(g_csw);
+    us["sf"].push_back(cross_process_hop(domain, samples, "", "servoflow")); sw["sf"].push_back(g_csw);
+    g_work = true;
+    us["rawwork"].push_back(raw_hop(domain, samples, false)); sw["rawwork"].push_back(g_csw);
+    g_work = false;
+  }
+  for (auto& [k, v] : us) std::printf("%-8s median of round medians %.1f us, ping-process context switches per round trip %.2f\n", k.c_str(), median(v), median(sw[k]));
 }
 
 // The project's hop beside raw Fast DDS in the same run, then the hop with DDS Security.
@@ -430,6 +490,10 @@ int main(int argc, char** argv) {
     if (role == "echo-secure") echo_main(domain, samples, NetworkConfig{{}, argv[5], "echo"});
     if (role == "raw-echo") raw_echo_main(domain, samples, false);
     if (role == "raw-echo-listener") raw_echo_main(domain, samples, true);
+    if (role == "raw-echo-work") {
+      g_work = true;
+      raw_echo_main(domain, samples, false);
+    }
     if (role == "rig") rig_main(domain, samples);
     return 2;
   }
@@ -452,5 +516,6 @@ int main(int argc, char** argv) {
     bench_split_lockstep(std::min(repeat, 5), 1);
   }
   if (only.empty() || only == "hop") bench_cross_process_hop(10000);
+  if (only == "hopx") bench_hop_decompose(3, 3000);
   return 0;
 }
