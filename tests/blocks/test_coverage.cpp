@@ -1,5 +1,5 @@
 // Every block registered in plugins/ has a harness test here: a new block's name must appear in a
-// plugin_block("...") call of this folder, so adding a block means adding its test.
+// plugin_block("...") or board_block("...") call of this folder, so adding a block means adding its test.
 
 #include <filesystem>
 #include <fstream>
@@ -34,7 +34,7 @@ std::set<std::string> names_in(const fs::path& dir, const std::regex& pattern) {
 TEST(Coverage, EveryRegisteredBlockHasAHarnessTest) {
   const fs::path src = SERVOFLOW_SOURCE_DIR;
   const auto registered = names_in(src / "plugins", std::regex(R"re(SERVOFLOW_REGISTER_BLOCK\([^,]+,\s*"([a-z_]+\.[a-z_]+)")re"));
-  const auto tested = names_in(src / "tests" / "blocks", std::regex(R"re(plugin_block\("([a-z_]+\.[a-z_]+)"\))re"));
+  const auto tested = names_in(src / "tests" / "blocks", std::regex(R"re((?:plugin|board)_block\("([a-z_]+\.[a-z_]+)"\))re"));
   EXPECT_EQ(registered.size(), 23u) << "plugins/ registers another set of blocks: update this count";
   for (const auto& name : registered) EXPECT_TRUE(tested.count(name)) << name << " has no test in tests/blocks";
 }
