@@ -19,6 +19,7 @@ packages=(
   chromium             # servoflow view's test drives it headless
   libssl-dev           # servoflow security: credentials made and checked with libcrypto
   iproute2 tcpdump     # multi-host tests in network namespaces; the capture check of DDS Security
+  slurm-wlm munge      # the Slurm executor's test starts a single-node cluster (slurmctld, slurmd, munged)
 )
 # npm installs the view's plot library (uPlot) into the build tree. A machine that already has
 # Node.js with npm (from elsewhere than Debian) keeps it; Debian's npm would conflict with it.
