@@ -1,4 +1,5 @@
 #include "experiment_runner.hpp"
+#include "table_cells.hpp"
 
 #include <unistd.h>
 
@@ -73,18 +74,8 @@ std::string short_number(double v) {
   return buf;
 }
 
-// A CSV cell: quoted when it holds a comma or a quote.
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string md_cell(std::string s) {
-  for (std::size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2) s.replace(i, 1, "\\|");
-  return s;
-}
+using tools::csv_cell;
+using tools::md_cell;
 
 std::string header_with_unit(const std::string& name, const std::string& unit) {
   return unit.empty() ? name : name + " [" + unit + "]";

@@ -1,4 +1,5 @@
 #include "study_summary.hpp"
+#include "table_cells.hpp"
 
 #include <statistics/sample_statistics.hpp>
 
@@ -31,17 +32,8 @@ std::string short_number(double v) {
   return buf;
 }
 
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string md_cell(std::string s) {
-  for (std::size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2) s.replace(i, 1, "\\|");
-  return s;
-}
+using tools::csv_cell;
+using tools::md_cell;
 
 std::vector<std::string> groups_in_order(const std::vector<RunState>& runs) {
   std::vector<std::string> g;
