@@ -104,7 +104,10 @@ long ticks_of(const std::string& report, int hz) {
 
 TEST(Hosts, RealtimeAcrossTwoHostsReportsItsStatistics) {
   MAKE_HOSTS(hosts, "rt", 2, 2, true);
-  ChildOn rig(hosts, 1, {"run", kMotorPid, "--process", "rig", "--domain", "7", "--mode", "realtime", "--duration", "1"});
+  // The controller starts (and so ends) first; by default the rig then stops when its commands
+  // go stale (docs/safety.md). Held safe instead, it runs its whole second, which is counted here.
+  ChildOn rig(hosts, 1, {"run", kMotorPid, "--process", "rig", "--domain", "7", "--mode", "realtime", "--duration", "1",
+                         "--set", "driver.on_stale=hold_safe"});
   ChildOn ctl(hosts, 0, {"run", kMotorPid, "--process", "control", "--domain", "7", "--mode", "realtime", "--duration", "1"});
   ASSERT_EQ(ctl.wait(), 0) << ctl.err();
   ASSERT_EQ(rig.wait(), 0) << rig.err();
