@@ -27,7 +27,7 @@
 
 #include "graph_builder.hpp"
 #include "node_logger.hpp"
-#include "recorder.hpp"
+#include "topic_sink.hpp"
 #include "servoflow/runner.hpp"
 #include "supervisor.hpp"
 #include "transport.hpp"
@@ -38,6 +38,8 @@ extern const char* const kGitRevision;  // build_info.cpp, generated
 extern const char* const kVersion;
 
 namespace {
+
+std::string run_yaml_text(const BuiltGraph& g, const RunOptions& opt);  // below: run.yaml's content
 
 std::atomic<int> g_signal{0};
 extern "C" void on_stop_signal(int s) { g_signal.store(s); }
@@ -281,7 +283,7 @@ class Executor {
   // run: a process that passes the barrier first must not take its token off the domain before a
   // slower peer has heard it.
   std::unique_ptr<SyncChannel> sync_;
-  std::unique_ptr<Recorder> recorder_;
+  std::unique_ptr<TopicSink> recorder_;
   std::vector<std::unique_ptr<LocalTopic>> topics_;
   ObserverFeed observer_feed_;  // after topics_: stopped before their writers go
   std::vector<LocalNode> order_;  // local nodes in schedule order
@@ -303,7 +305,14 @@ void Executor::bind() {
   host_ = host;
 
   std::set<std::string> record_only(opt_.record_topics.begin(), opt_.record_topics.end());
-  if (!opt_.record_dir.empty()) recorder_ = std::make_unique<Recorder>(opt_.record_dir);
+  if (!opt_.record_dir.empty()) {
+    const RecordFormat format = parse_record_format(opt_.record_format);
+    RecordingMetadata meta;
+    if (format == RecordFormat::mcap)
+      meta = {{"graph_file", opt_.graph_file}, {"command_line", opt_.command_line},
+              {"git_revision", kGitRevision}, {"run.yaml", run_yaml_text(g_, opt_)}};
+    recorder_ = make_topic_sink(format, opt_.record_dir, meta, !lockstep_);
+  }
 
   std::map<std::string, LocalTopic*> by_name;
   for (const auto& t : g_.topics) {
@@ -348,7 +357,7 @@ void Executor::bind() {
       if (lt->writer && !lockstep_ && !remote_reader)
         lt->observer_ring = observer_feed_.add(lt->writer.get(), lt->ops, *lt->slot, period);
       if (recorder_ && (record_only.empty() || record_only.count(t.name)))
-        lt->record_stream = recorder_->add_topic(t.name, t.spec.type, t.spec.size, t.spec.aux_size);
+        lt->record_stream = recorder_->add_topic({t.name, t.spec.type, t.spec.size, t.spec.aux_size, writer.spec->name, t.spec.unit});
     } else {
       QosSpec rq = qos;
       if (lockstep_) rq.keep_all = true;  // our own queue: never drop in lockstep
@@ -972,7 +981,7 @@ RunReport Executor::run() {
   return report;
 }
 
-void write_run_yaml(const BuiltGraph& g, const RunOptions& opt) {
+std::string run_yaml_text(const BuiltGraph& g, const RunOptions& opt) {
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "graph_file" << YAML::Value << opt.graph_file;
@@ -985,8 +994,12 @@ void write_run_yaml(const BuiltGraph& g, const RunOptions& opt) {
   out << YAML::Key << "resolved" << YAML::Value << g.spec.resolved;
   out << YAML::Key << "definitions" << YAML::Value << g.spec.definitions.root;
   out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n" + opt.run_yaml_extra;
+}
+
+void write_run_yaml(const BuiltGraph& g, const RunOptions& opt) {
   std::ofstream f(opt.record_dir + "/run.yaml");
-  f << out.c_str() << "\n" << opt.run_yaml_extra;
+  f << run_yaml_text(g, opt);
 }
 
 }  // namespace
@@ -1051,6 +1064,13 @@ RunReport RunSession::run(const RunOptions& opt) {
     return report;
   }
   if (!opt.record_dir.empty()) {
+    try {
+      parse_record_format(opt.record_format);
+    } catch (const std::invalid_argument& e) {
+      report.exit_code = kExitUsage;
+      report.message = e.what();
+      return report;
+    }
     try {
       std::filesystem::create_directories(opt.record_dir);
       write_run_yaml(g, opt);

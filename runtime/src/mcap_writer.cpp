@@ -336,6 +336,12 @@ void McapWriter::flush() {
   rethrow();
 }
 
+void McapWriter::flush_async() {
+  check_open();
+  close_chunk();
+  rethrow();
+}
+
 void McapWriter::write_metadata(const std::string& name, const McapMap& entries) {
   check_open();
   std::unique_ptr<Job> j = new_job();

@@ -93,6 +93,9 @@ class McapWriter {
   // Closes the open chunk (if it holds anything) and writes it; with `background`, waits until the
   // writer thread has written everything handed to it. For a recorder's time-based policy.
   void flush();
+  // The same without waiting for the writer thread: the chunk is on its way to the file. For a
+  // loop that must not block on the disk (a recorder's wall-clock flush).
+  void flush_async();
   // Last chunk, Data End, summary, footer, magic; closes the file. Idempotent.
   void close();
 

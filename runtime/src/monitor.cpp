@@ -351,7 +351,16 @@ int record_topics(const RecordOptions& opt) {
     s.slot = make_slot(s.type);
     streams.push_back(std::move(s));
   }
-  Recorder recorder(opt.out_dir);
+  RecordFormat format;
+  try {
+    format = parse_record_format(opt.format);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: --format: %s\n", e.what());
+    return kExitUsage;
+  }
+  std::unique_ptr<TopicSink> sink = make_topic_sink(
+      format, opt.out_dir, {{"command_line", opt.command_line}, {"domain", std::to_string(opt.domain)}});
+  TopicSink& recorder = *sink;
   {
     std::ofstream f(opt.out_dir + "/record.yaml");
     f << "command_line: \"" << opt.command_line << "\"\ndomain: " << opt.domain << "\ntopics:\n";
@@ -368,7 +377,7 @@ int record_topics(const RecordOptions& opt) {
         if (s.recorder_stream < 0) {
           int size = 0, aux = 0;
           sizes_of(s.type, *s.slot, size, aux);
-          s.recorder_stream = recorder.add_topic(s.topic, s.type, size, aux);
+          s.recorder_stream = recorder.add_topic({s.topic, s.type, size, aux, "", ""});
         }
         if (s.last_seq && s.slot->seq > s.last_seq + 1) s.missed += s.slot->seq - s.last_seq - 1;
         s.last_seq = s.slot->seq;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "record_flusher.hpp"
+#include "topic_sink.hpp"
 #include "servoflow/sdk/messages.hpp"
 #include "servoflow/sdk/ports.hpp"
 
@@ -24,7 +25,7 @@ void field_values(MessageType type, const SlotBase& slot, std::vector<double>& o
 // Shortest text that reads back as exactly the same double.
 void append_number(std::string& out, double v);
 
-class Recorder : private FlushedSink {
+class Recorder : public TopicSink, private FlushedSink {
  public:
   explicit Recorder(std::string dir, FlushPolicy policy = {});
   ~Recorder() override;
@@ -34,14 +35,15 @@ class Recorder : private FlushedSink {
   // Owner thread. Returns the stream index used by append(); the header row is on disk when it
   // returns. Throws std::runtime_error if the file cannot be made.
   int add_topic(const std::string& topic, MessageType type, int size, int aux_size);
-  void append(int stream, const SlotBase& slot);
+  int add_topic(const RecordedTopic& t) override { return add_topic(t.topic, t.type, t.size, t.aux_size); }
+  void append(int stream, const SlotBase& slot) override;
   // Owner thread, once per tick (or per batch of appends): hands rows to the writer when it asks.
-  void service() { flusher_.service(); }
-  void close();
+  void service() override { flusher_.service(); }
+  void close() override;
   // Why a write failed (disk full, ...), "" if none; the first error only.
-  std::string error() const;
+  std::string error() const override;
 
-  const std::string& dir() const { return dir_; }
+  const std::string& dir() const override { return dir_; }
   static std::string file_name(const std::string& topic);  // "/motor/voltage" -> "motor.voltage.csv"
 
  private:

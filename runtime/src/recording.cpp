@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "diagnostics.hpp"
+#include "mcap_reader.hpp"
+#include "topic_sink.hpp"
 
 namespace fs = std::filesystem;
 
@@ -157,24 +159,42 @@ std::string topic_from_file_name(const std::string& file_name) {
   return topic;
 }
 
-std::vector<std::string> recorded_topics(const std::string& dir) {
+namespace {
+
+// A folder recorded with --format mcap holds run.mcap instead of one CSV per topic.
+fs::path mcap_file_in(const std::string& dir) { return fs::path(dir) / mcap_recording_file(); }
+
+std::vector<std::string> csv_topics(const std::string& dir) {
   std::vector<std::string> out;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec))
     if (entry.is_regular_file() && entry.path().extension() == ".csv")
       out.push_back(topic_from_file_name(entry.path().filename().string()));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> recorded_topics(const std::string& dir) {
+  std::vector<std::string> out = csv_topics(dir);
+  if (fs::is_regular_file(mcap_file_in(dir))) {
+    for (auto& t : McapReader(mcap_file_in(dir).string()).topics())
+      if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(std::move(t));
+  }
   std::sort(out.begin(), out.end());
   return out;
 }
 
 TopicRecording read_topic(const std::string& dir, const std::string& topic) {
   fs::path file = fs::path(dir) / topic_file_name(topic);
-  if (!fs::exists(file)) {
-    if (!fs::is_directory(dir)) throw RecordingError("no recording folder " + dir);
-    throw RecordingError(dir + ": topic " + topic + " was not recorded (no " + file.filename().string() + "); " +
-                         valid_list(topic, recorded_topics(dir)));
+  if (fs::exists(file)) return TopicRecording::read(file.string(), topic);
+  const fs::path mcap = mcap_file_in(dir);
+  if (fs::is_regular_file(mcap)) {
+    return McapReader(mcap.string()).read_topic(topic);  // names the recorded topics if this one is not
   }
-  return TopicRecording::read(file.string(), topic);
+  if (!fs::is_directory(dir)) throw RecordingError("no recording folder " + dir);
+  throw RecordingError(dir + ": topic " + topic + " was not recorded (no " + file.filename().string() + " and no " +
+                       mcap_recording_file() + "); " + valid_list(topic, recorded_topics(dir)));
 }
 
 ErrorSeries tracking_error(const TopicRecording& measured, const std::string& measured_field,

@@ -196,19 +196,16 @@ std::pair<std::size_t, std::uint64_t> mcap(std::vector<Topic>& topics, const std
   return {n, w.bytes_written()};
 }
 
-double run_graph_ms(const std::string& record_dir, int repeat) {
-  std::vector<double> ms;
-  for (int k = 0; k < repeat; ++k) {
-    RunOptions o;
-    o.graph_file = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/motor_pid.yaml";
-    o.domain = 217;
-    o.progress = false;
-    o.record_dir = record_dir;
-    RunReport r = run_graph(o);
-    if (r.exit_code != 0) std::fprintf(stderr, "run failed: %s\n", r.message.c_str());
-    ms.push_back(r.wall_s * 1e3);
-  }
-  return median(ms);
+double run_graph_once_ms(const std::string& record_dir, const std::string& format) {
+  RunOptions o;
+  o.graph_file = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/examples/motor_pid.yaml";
+  o.domain = 217;
+  o.progress = false;
+  o.record_dir = record_dir;
+  o.record_format = format;
+  RunReport r = run_graph(o);
+  if (r.exit_code != 0) std::fprintf(stderr, "run failed: %s\n", r.message.c_str());
+  return r.wall_s * 1e3;
 }
 
 }  // namespace
@@ -267,11 +264,17 @@ int main(int argc, char** argv) {
   }
   std::printf("(ns/sample: the case's time less 'stream only', per sample; cpu: the calling thread's CPU time)\n");
   if (with_run) {
-    int runs = std::max(3, repeat / 2);
-    double bare = run_graph_ms("", runs);
-    double csv = run_graph_ms(dir + "/run_csv", runs);
+    // Interleaved (bare, CSV, MCAP, bare, ...) so a noisy moment hits all three alike.
+    const int runs = std::max(3, repeat / 2);
+    std::vector<double> bare, csv, mcap;
+    for (int k = 0; k < runs; ++k) {
+      bare.push_back(run_graph_once_ms("", "csv"));
+      csv.push_back(run_graph_once_ms(dir + "/run_csv", "csv"));
+      mcap.push_back(run_graph_once_ms(dir + "/run_mcap", "mcap"));
+    }
+    const double b = median(bare), c = median(csv), m = median(mcap);
     std::printf("servoflow run motor_pid.yaml (lockstep 10 s, domain 217), medians of %d: %.1f ms unrecorded, %.1f ms with "
-                "--record (CSV), %.2fx\n", runs, bare, csv, csv / bare);
+                "--record (CSV) %.2fx, %.1f ms with --record --format mcap %.2fx\n", runs, b, c, c / b, m, m / b);
   }
   return 0;
 }

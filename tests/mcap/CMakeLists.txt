@@ -1,4 +1,4 @@
-# MCAP recording format: the CDR encoder, the writer, the reader. Pure unit tests (no DDS), checked
+# MCAP recording format: the CDR encoder, the writer, the reader, and run --format mcap; checked
 # against independent readers: eProsima Fast CDR (the C++ CDR library ROS 2's rmw_fastrtps uses)
 # and Foxglove's @mcap/core, @foxglove/rosmsg and @foxglove/rosmsg2-serialization in Node.js,
 # installed by npm into the build tree at build time from tests/mcap/package-lock.json.
@@ -27,6 +27,8 @@ target_compile_definitions(test_mcap PRIVATE
   SERVOFLOW_NODE="${SERVOFLOW_NODE}"
   SERVOFLOW_MCAP_NODE_PATH="${mcap_npm_dir}/node_modules"
   SERVOFLOW_MCAP_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/read_mcap.cjs"
+  SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SERVOFLOW_BINARY="$<TARGET_FILE:servoflow>"
   SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 add_dependencies(test_mcap servoflow_mcap_node_tools)
 gtest_discover_tests(test_mcap PROPERTIES LABELS mcap DISCOVERY_TIMEOUT 60)

@@ -19,29 +19,6 @@ using namespace servoflow::test;
 
 namespace {
 
-std::vector<double> doubles(const YAML::Node& a) {
-  std::vector<double> v;
-  for (const auto& x : a) v.push_back(number(x));
-  return v;
-}
-
-// The decoded message's values in the CSV recording's order.
-std::vector<double> flatten(MessageType type, const YAML::Node& m) {
-  std::vector<double> out;
-  auto add = [&](const char* f) {
-    for (double x : doubles(m[f])) out.push_back(x);
-  };
-  switch (type) {
-    case MessageType::joint_state: for (const char* f : {"position", "velocity", "acceleration", "effort"}) add(f); break;
-    case MessageType::task_state: for (const char* f : {"pose", "twist", "acceleration"}) add(f); break;
-    case MessageType::actuator_command: add("value"); break;
-    case MessageType::sensor_frame: add("encoder_counts"); add("load_cells"); break;
-  }
-  return out;
-}
-
-std::uint64_t u64(const YAML::Node& n) { return std::stoull(n.Scalar()); }
-
 // Every message the reader printed against the written samples (in the order given).
 void expect_messages(const Written& w, const std::vector<const Sample*>& expected, const YAML::Node& messages,
                      bool std_copies) {

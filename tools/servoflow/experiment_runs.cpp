@@ -55,10 +55,10 @@ bool plotted(const ExperimentSpec& x, const PlannedRun& run) {
   return false;
 }
 
-void remove_csvs(const fs::path& dir) {
+void remove_recordings(const fs::path& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".csv") fs::remove(e.path(), ec);
+    if (e.path().extension() == ".csv" || e.path().extension() == ".mcap") fs::remove(e.path(), ec);
 }
 
 void write_result(const fs::path& dir, const ExperimentSpec& x, const PlannedRun& run, const RunResult& r) {
@@ -182,7 +182,7 @@ RunResult finish_run(const ExperimentSpec& x, const PlannedRun& run, const fs::p
   write_result(dir, x, run, r);
   const bool keep = s.keep == KeepRecordings::all || (s.keep == KeepRecordings::failed && r.status != RunStatus::ok) ||
                     plotted(x, run);
-  if (!keep) remove_csvs(dir);
+  if (!keep) remove_recordings(dir);
   return r;
 }
 

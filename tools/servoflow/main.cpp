@@ -55,6 +55,17 @@ void print_report(const servoflow::RunReport& r, bool realtime) {
                  g.jitter_p99_us, g.jitter_max_us, static_cast<long long>(g.skipped));
 }
 
+// A monitor that cannot join the domain (credentials refused, an unsupported combination, a
+// file it cannot write) says why and exits 1 instead of aborting on the exception.
+template <class F> int reported(F&& verb) {
+  try {
+    return verb();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return servoflow::kExitError;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,7 +86,9 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "run a graph (lockstep simulation or realtime)");
   add_graph_options(run_cmd, run);
   run_cmd->add_option("--process,-p", run.process, "run only this process's nodes (see the graph's processes map)");
-  run_cmd->add_option("--record,-r", run.record_dir, "write one CSV per topic and run.yaml into this folder");
+  run_cmd->add_option("--record,-r", run.record_dir, "write the recording (see --format) and run.yaml into this folder");
+  run_cmd->add_option("--format", run.record_format, "recording format: csv (one file per topic) | mcap (run.mcap)")
+      ->check(CLI::IsMember({"csv", "mcap"}));
   run_cmd->add_option("--record-topic", run.record_topics, "record only these topics (repeatable)");
   run_cmd->add_option("--mode", run.mode, "override clock.mode")->check(CLI::IsMember({"lockstep", "realtime"}));
   run_cmd->add_option("--duration", run.duration_s, "override clock.duration, seconds")->check(positive("seconds"));
@@ -149,11 +162,13 @@ int main(int argc, char** argv) {
   hz_cmd->add_flag("--repeat", hz.repeat, "keep reporting every window until Ctrl-C");
 
   servoflow::RecordOptions rec;
-  auto* record_cmd = app.add_subcommand("record", "record topics of a running graph into CSVs (the layout of run --record)");
+  auto* record_cmd = app.add_subcommand("record", "record topics of a running graph (the layout of run --record)");
   add_domain(record_cmd, rec);
   record_cmd->add_option("topics", rec.topics, "topics to record");
   record_cmd->add_flag("--all,-a", rec.all, "every servoflow topic with a writer");
   record_cmd->add_option("--out,-o", rec.out_dir, "output folder")->required();
+  record_cmd->add_option("--format", rec.format, "recording format: csv (one file per topic) | mcap (run.mcap)")
+      ->check(CLI::IsMember({"csv", "mcap"}));
   record_cmd->add_option("--duration", rec.duration_s, "stop after this many seconds (default: Ctrl-C)")
       ->check(positive("seconds"));
 
@@ -324,10 +339,10 @@ int main(int argc, char** argv) {
   if (*check_cmd) return servoflow::check_graph(check);
   if (*ds_cmd) return servoflow::run_discovery_server(ds);
   if (*sec_init) return servoflow::security_init(sec);
-  if (*topics_cmd) return servoflow::print_topics(topics, measure_s);
-  if (*echo_cmd) return servoflow::echo_topic(echo);
-  if (*hz_cmd) return servoflow::hz_topic(hz);
-  if (*view_cmd) return servoflow::view_graphs(view);
+  if (*topics_cmd) return reported([&] { return servoflow::print_topics(topics, measure_s); });
+  if (*echo_cmd) return reported([&] { return servoflow::echo_topic(echo); });
+  if (*hz_cmd) return reported([&] { return servoflow::hz_topic(hz); });
+  if (*view_cmd) return reported([&] { return servoflow::view_graphs(view); });
   if (*record_cmd) {
     if (rec.topics.empty() == !rec.all) {
       std::fprintf(stderr, "record: give topics or --all (not both)\n");
@@ -336,7 +351,7 @@ int main(int argc, char** argv) {
     std::string cl;
     for (int i = 0; i < argc; ++i) cl += (i ? " " : "") + std::string(argv[i]);
     rec.command_line = cl;
-    return servoflow::record_topics(rec);
+    return reported([&] { return servoflow::record_topics(rec); });
   }
   if (*emu_cmd) return servoflow::tools::run_board_emu(emu);
   if (*jog_cmd) {

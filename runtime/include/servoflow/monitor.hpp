@@ -42,6 +42,7 @@ struct RecordOptions : MonitorOptions {
   std::vector<std::string> topics;  // empty with all = every servoflow topic with a writer
   bool all = false;
   std::string out_dir;
+  std::string format = "csv";       // csv (a file per topic) | mcap (out_dir/run.mcap)
   double duration_s = -1;           // < 0: until SIGINT
   std::string command_line;
 };

@@ -27,6 +27,7 @@ struct GraphOptions {
 struct RunOptions : GraphOptions {
   std::string process;                  // run only this process's nodes ("" = all)
   std::string record_dir;               // "" = no recording
+  std::string record_format = "csv";    // csv (a file per topic) | mcap (DIR/run.mcap)
   std::vector<std::string> record_topics;  // empty = every topic this process writes
   std::string mode;                     // "" = the graph's clock.mode; else lockstep | realtime
   double duration_s = -1;               // < 0 = the graph's clock.duration
