@@ -15,6 +15,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/config.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <atomic>
@@ -549,6 +550,14 @@ fdds::DomainParticipantQos participant_qos(const std::string& name, bool super_c
   tune_announcements(pqos);
   select_transport(pqos);
   use_discovery_servers(pqos, net.discovery_servers, super_client);
+#if FASTRTPS_VERSION_MAJOR == 2 && FASTRTPS_VERSION_MINOR < 10
+  // Fast DDS 2.9 aborts a secured discovery-server client (an assertion in
+  // SecurityManager::encode_rtps_message, seen here); secure discovery servers came in 2.10.
+  if (!net.security_dir.empty() && !net.discovery_servers.empty())
+    throw std::runtime_error("DDS Security together with a discovery server needs Fast DDS 2.10 or later (this is " +
+                             std::string(FASTRTPS_VERSION_STR) + "); use multicast discovery with --security, or a "
+                             "discovery server without it");
+#endif
   add_security(pqos, net);
   char host[256] = {};
   gethostname(host, sizeof host - 1);

@@ -3,6 +3,7 @@
 // observer identity reads but may not write; tampered permissions and an expired certificate
 // are refused at start by name; a packet capture shows no topic name or payload in clear.
 
+#include <fastrtps/config.h>
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -144,6 +145,25 @@ TEST(Security, TamperedPermissionsAreRefusedAtStart) {
   EXPECT_EQ(rig.wait(), 1);
   EXPECT_NE(rig.err().find("the signature of the permissions of 'rig'"), std::string::npos) << rig.err();
   EXPECT_NE(rig.err().find("was changed after it was signed"), std::string::npos) << rig.err();
+}
+
+// Fast DDS 2.9 aborts a secured client of a discovery server; servoflow refuses the pair at start
+// with the reason (exit 1), for the graph runner and the monitors alike, instead of a SIGABRT.
+TEST(Security, WithADiscoveryServerIsRefusedWithTheReasonOnFastDds29) {
+#if FASTRTPS_VERSION_MAJOR == 2 && FASTRTPS_VERSION_MINOR < 10
+  fs::path d = temp_dir("discovery");
+  fs::path sec = init_credentials(d);
+  Child rig({"run", kMotorPid, "--process", "rig", "--domain", "231", "--no-progress", "--security", sec.string(),
+             "--discovery-server", "127.0.0.1:11811"});
+  EXPECT_EQ(rig.wait(), 1) << rig.err();
+  EXPECT_NE(rig.err().find("DDS Security together with a discovery server needs Fast DDS 2.10"), std::string::npos)
+      << rig.err();
+  Child topics({"topics", "--domain", "231", "--security", sec.string(), "--discovery-server", "127.0.0.1:11811"});
+  EXPECT_EQ(topics.wait(), 1) << topics.err();
+  EXPECT_NE(topics.err().find("needs Fast DDS 2.10"), std::string::npos) << topics.err();
+#else
+  GTEST_SKIP() << "Fast DDS " FASTRTPS_VERSION_STR " may support it: make this a netns test of the pair";
+#endif
 }
 
 TEST(Security, ExpiredCertificateIsRefusedAtStart) {
