@@ -15,6 +15,7 @@ packages=(
   gnuplot-nox   # plots (servoflow plot / experiment): its pngcairo and svg terminals work headless
   clang libclang-rt-14-dev   # the board protocol fuzz target (libFuzzer)
   libcpp-httplib-dev   # servoflow view's web server
+  libwebsocketpp-dev libboost-system-dev   # servoflow bridge: the Foxglove WebSocket protocol (over Boost.Asio)
   libzstd-dev zlib1g-dev   # MCAP recordings: zstd-compressed chunks, CRC-32
   chromium             # servoflow view's test drives it headless
   libssl-dev           # servoflow security: credentials made and checked with libcrypto

@@ -4,6 +4,7 @@
 // was found by discovery.
 
 #include <memory>
+#include <string>
 
 #include "graph_spec.hpp"
 #include "servoflow/monitor.hpp"
@@ -38,5 +39,7 @@ QosSpec observer_qos();
 std::unique_ptr<SlotBase> make_slot(MessageType t);
 // Sizes of the vectors in a received sample (for field names).
 void sizes_of(MessageType t, const SlotBase& s, int& size, int& aux);
+// Appends s as a JSON string (quotes, escapes) to out.
+void json_string(std::string& out, const std::string& s);
 
 }  // namespace servoflow::monitor

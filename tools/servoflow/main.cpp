@@ -296,6 +296,19 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"survey", "all", "plotted"}));
   view_cmd->add_option("--assets", view.assets_dir, "folder with index.html, view.js and uPlot (default: build or install tree)");
 
+  servoflow::BridgeOptions bridge;
+  double bridge_queue_mb = 4;
+  auto* bridge_cmd = app.add_subcommand("bridge", "Foxglove WebSocket bridge: Foxglove or Lichtblick shows the live topics "
+                                                 "of a domain (docs/monitoring.md)");
+  add_domain(bridge_cmd, bridge);
+  bridge_cmd->add_option("--port", bridge.port, "WebSocket port (default 8765, Foxglove's; 0: any free one, printed)")
+      ->check(CLI::Range(0, 65535));
+  bridge_cmd->add_option("--bind", bridge.bind, "listen address (default loopback only: the protocol has no "
+                                                "authentication)");
+  bridge_cmd->add_option("--queue-mb", bridge_queue_mb, "per-client send buffer in MB; a slow client loses what "
+                                                        "exceeds it (default 4)")
+      ->check(positive("MB"));
+
   servoflow::DiscoveryServerOptions ds;
   auto* ds_cmd = app.add_subcommand("discovery", "a Fast DDS discovery server: graphs on hosts that multicast does not "
                                                  "reach find each other through it (run/monitors: --discovery-server)");
@@ -343,6 +356,10 @@ int main(int argc, char** argv) {
   if (*echo_cmd) return reported([&] { return servoflow::echo_topic(echo); });
   if (*hz_cmd) return reported([&] { return servoflow::hz_topic(hz); });
   if (*view_cmd) return reported([&] { return servoflow::view_graphs(view); });
+  if (*bridge_cmd) {
+    bridge.client_queue_bytes = static_cast<std::size_t>(bridge_queue_mb * (1 << 20));
+    return reported([&] { return servoflow::bridge_topics(bridge); });
+  }
   if (*record_cmd) {
     if (rec.topics.empty() == !rec.all) {
       std::fprintf(stderr, "record: give topics or --all (not both)\n");

@@ -4,6 +4,7 @@
 // topics, echo, hz, record and view commands. Each function prints to stdout (view: serves a web
 // page) and returns an exit code.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -62,5 +63,15 @@ struct ViewOptions : MonitorOptions {
   std::string assets_dir;          // page and uPlot; "" = $SERVOFLOW_VIEW_DIR, build tree, install tree
 };
 int view_graphs(const ViewOptions& opt);
+
+// The Foxglove WebSocket protocol (foxglove.websocket.v1) over the domain's servoflow topics:
+// Foxglove or Lichtblick connects to ws://bind:port and shows any topic live (CDR with the
+// ros2msg schemas of MCAP recordings; timestamps are the graph's clock). Until SIGINT/SIGTERM.
+struct BridgeOptions : MonitorOptions {
+  int port = 8765;                 // Foxglove's default; 0: any free port (printed on stderr)
+  std::string bind = "127.0.0.1";  // loopback by default: the protocol has no authentication
+  std::size_t client_queue_bytes = 4u << 20;  // a client's send buffer; beyond it messages are dropped
+};
+int bridge_topics(const BridgeOptions& opt);
 
 }  // namespace servoflow
