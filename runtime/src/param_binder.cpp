@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -222,7 +223,7 @@ class Binder {
           diag_.error(location_of(v.file, n), node_.name, e.key, "'" + s + "' is not allowed; " + valid_list(s, e.choices));
           return;
         }
-        *static_cast<std::string*>(e.target) = s;
+        *static_cast<std::string*>(e.target) = resolve_file(e, v, s);
         return;
       }
       case ParamType::choice: {
@@ -251,6 +252,17 @@ class Binder {
         return;
       }
     }
+  }
+
+  // A text parameter with unit "file" names a file relative to the file that gave the value (the
+  // graph, or the robot file a ${ref} points into), so a graph runs from any working directory;
+  // a value from --set or the block harness stays relative to the working directory.
+  static std::string resolve_file(const ParamEntry& e, const Located& v, const std::string& value) {
+    if (e.unit != "file" || value.empty() || std::filesystem::path(value).is_absolute()) return value;
+    const std::string from = location_of(v.file, v.node).file;
+    std::error_code ec;
+    if (from.empty() || !std::filesystem::is_regular_file(from, ec)) return value;
+    return (std::filesystem::path(from).parent_path() / value).lexically_normal().string();
   }
 
   bool list_of_reals(const ParamEntry& e, const Located& v, std::vector<double>& out) {

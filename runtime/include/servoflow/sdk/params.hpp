@@ -7,6 +7,8 @@
 // a validator refuses is an error naming file:line:column, the node, the key, the value found and
 // what is valid. Nested YAML maps are addressed with dotted keys ("motor.R" binds
 // `params: {motor: {R: 0.1}}`). Values with unit "s" or "Hz" also accept "200ms", "10kHz".
+// A string whose entry has unit "file" (`s.add(...).unit = "file"`) is a path: a relative one is
+// made relative to the file that gave the value (the graph, or the included file of a ${ref}).
 //
 //   s.add("channels", &channels_, "number of loops").range(1, kMaxChannels);
 //   s.add("kp", &kp_, "proportional gain").finite();
