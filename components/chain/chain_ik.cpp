@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -45,6 +47,8 @@ ChainIk::ChainIk(const ChainModel& model, const IkConfig& config) : config_(conf
   trial_.resize(n);
   step_.resize(n);
   gradient_.resize(n);
+  q_s_.resize(n);
+  qd_s_.resize(n);
   weighted_jacobian_.resize(6, n);
   normal_.resize(n, n);
   ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n);
@@ -145,6 +149,19 @@ double ChainIk::joint_rates(const Eigen::Ref<const Eigen::VectorXd>& q, const Ve
   Vector6d residual;
   residual.noalias() = weighted_jacobian_ * step_;
   return (residual - twist).norm();
+}
+
+void ChainIk::joint_accelerations(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                  const Vector6d& pose_rate, const Vector6d& pose_acceleration,
+                                  Eigen::Ref<Eigen::VectorXd> qdd) {
+  const double h = 1e-3 / std::max(1.0, qd.cwiseAbs().maxCoeff());
+  qdd.setZero();
+  for (const auto& [s, w] : {std::pair{h, 8.0}, std::pair{-h, -8.0}, std::pair{2.0 * h, -1.0}, std::pair{-2.0 * h, 1.0}}) {
+    q_s_ = q + s * qd;
+    joint_rates(q_s_, pose_rate + s * pose_acceleration, qd_s_);
+    qdd += w * qd_s_;
+  }
+  qdd /= 12.0 * h;
 }
 
 }  // namespace servoflow::chain

@@ -64,6 +64,13 @@ class ChainIk {
   // q̇ is exact only to O(λ) there). Returns the weighted twist residual |W (J q̇ - twist)|.
   double joint_rates(const Eigen::Ref<const Eigen::VectorXd>& q, const Vector6d& pose_rate,
                      Eigen::Ref<Eigen::VectorXd> qd);
+  // Joint accelerations along the reference: q̈ = d/dt joint_rates(q(t), Ẋ(t)), by the
+  // fourth-order central difference of joint_rates(q + s q̇, Ẋ + s Ẍ) in s with h = 1e-3 s /
+  // max(1, |q̇|∞) (q̇ is linear in Ẋ, so exact in Ẍ; otherwise as ChainKinematics::
+  // pose_acceleration). q̇ is the joint_rates() of (q, pose_rate).
+  void joint_accelerations(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                           const Vector6d& pose_rate, const Vector6d& pose_acceleration,
+                           Eigen::Ref<Eigen::VectorXd> qdd);
 
  private:
   double error_at(const Eigen::VectorXd& q, const Eigen::Vector3d& p_target, const Eigen::Matrix3d& r_target,
@@ -74,7 +81,7 @@ class ChainIk {
   IkConfig config_;
   ChainKinematics kinematics_;
   Eigen::VectorXd lower_, upper_;  // ±inf where a joint has no position limit
-  Eigen::VectorXd q_, best_, trial_, step_, gradient_;
+  Eigen::VectorXd q_, best_, trial_, step_, gradient_, q_s_, qd_s_;
   Jacobian weighted_jacobian_;
   Eigen::MatrixXd normal_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;

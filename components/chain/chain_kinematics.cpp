@@ -6,7 +6,9 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "chain/chain_model_impl.hpp"
 #include "kinematics/euler_zyx.hpp"
@@ -34,7 +36,9 @@ Eigen::Vector3d euler_zyx_of(const Eigen::Matrix3d& r) {
 ChainKinematics::ChainKinematics(const ChainModel& model)
     : solvers_(std::make_unique<Solvers>(model.impl().chain)),
       dof_(model.dof()),
-      jacobian_(Jacobian::Zero(6, model.dof())) {}
+      jacobian_(Jacobian::Zero(6, model.dof())),
+      q_s_(Eigen::VectorXd::Zero(model.dof())),
+      qd_s_(Eigen::VectorXd::Zero(model.dof())) {}
 
 ChainKinematics::~ChainKinematics() = default;
 ChainKinematics::ChainKinematics(ChainKinematics&&) noexcept = default;
@@ -76,6 +80,24 @@ const Jacobian& ChainKinematics::jacobian(const Eigen::Ref<const Eigen::VectorXd
   s.jac_solver.JntToJac(s.q, s.jac);
   jacobian_ = s.jac.data;
   return jacobian_;
+}
+
+bool ChainKinematics::pose_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                        const Eigen::Ref<const Eigen::VectorXd>& qdd, Vector6d& out) {
+  const double h = 1e-3 / std::max(1.0, qd.cwiseAbs().maxCoeff());
+  out.setZero();
+  bool regular = true;
+  for (const auto& [s, w] : {std::pair{h, 8.0}, std::pair{-h, -8.0}, std::pair{2.0 * h, -1.0}, std::pair{-2.0 * h, 1.0}}) {
+    q_s_ = q + s * qd;
+    qd_s_ = qd + s * qdd;
+    const TipState& t = forward(q_s_, qd_s_);
+    regular = regular && !t.euler_singular;
+    out += w * t.pose_rate;
+  }
+  out /= 12.0 * h;
+  if (!regular) out.setZero();
+  return regular;
 }
 
 }  // namespace servoflow::chain

@@ -49,6 +49,13 @@ class ChainKinematics {
   // per joint (for a prismatic joint, its axis in the v rows).
   const Jacobian& jacobian(const Eigen::Ref<const Eigen::VectorXd>& q);
   const Jacobian& last_jacobian() const { return jacobian_; }
+  // d/dt of pose_rate along the motion (q, q̇, q̈): (ẍ, ÿ, z̈, ψ̈, θ̈, φ̈), TaskState's acceleration
+  // field, by the fourth-order central difference of pose_rate(q + s q̇, q̇ + s q̈) in s with
+  // h = 1e-3 s / max(1, |q̇|∞) (exact in q̈, which enters linearly; truncation ~(h|q̇|∞)⁴/30,
+  // rounding ~1e-13 relative). Returns false, out zero, near gimbal lock. Overwrites the state
+  // forward() last returned.
+  bool pose_acceleration(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                         const Eigen::Ref<const Eigen::VectorXd>& qdd, Vector6d& out);
 
  private:
   struct Solvers;
@@ -56,6 +63,7 @@ class ChainKinematics {
   int dof_ = 0;
   TipState tip_;
   Jacobian jacobian_;
+  Eigen::VectorXd q_s_, qd_s_;  // pose_acceleration()'s stencil points
 };
 
 }  // namespace servoflow::chain

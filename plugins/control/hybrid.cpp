@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/hybrid_law.hpp"
 #include "../common/third_order_motor_params.hpp"
 #include "control/hybrid_controller.hpp"
 #include "control/lqr.hpp"
@@ -49,16 +50,9 @@ class HybridBlock : public Block {
     s.add("channels", &channels_, "number of joints (one motor loop each)").range(1, kMaxChannels);
     s.add("k", &k_, "state-feedback gains [k_θ, k_θ̇, k_θ̈]; empty = [100, 16, 0] unless poles or lqr is given")
         .size(3).finite().or_empty();
-    s.add_enum("k_units", &k_units_, {{"u", control::GainUnits::kInput}, {"volts", control::GainUnits::kVolts}},
-               "what an explicit k multiplies: u (rad/s³ per unit of state, the paper's pole table) "
-               "or volts (V/rad, V/(rad/s), V/(rad/s²), the paper's ablation runs)");
-    s.add_enum("variant", &variant_,
-               {{"hybrid", control::HybridVariant::kHybrid},
-                {"hybrid_measured", control::HybridVariant::kHybridMeasured},
-                {"no_computed_torque", control::HybridVariant::kNoComputedTorque},
-                {"no_feedforward", control::HybridVariant::kNoFeedforward},
-                {"state_feedback_only", control::HybridVariant::kStateFeedbackOnly}},
-               "terms of the law: the paper's ablation (Figs. 4-11)");
+    declare_hybrid_law(s, &k_units_, &variant_,
+                       "what an explicit k multiplies: u (rad/s³ per unit of state, the paper's pole table) "
+                       "or volts (V/rad, V/(rad/s), V/(rad/s²), the paper's ablation runs)");
     s.add("poles", &poles_, "closed-loop poles of A - b kᵀ as [re, im] pairs (conjugates both listed); replaces k", "1/s")
         .size(3).columns(2).or_empty();
     s.add("lqr.q", &lqr_q_, "diagonal of Q for k = R⁻¹ bᵀ P (Eq. 4-5); replaces k").size(3).non_negative().or_empty();
@@ -95,21 +89,9 @@ class HybridBlock : public Block {
     }
     const JointState& r = reference_.get();
     const JointState& m = measured_.get();
-    const bool have_rate = reference_rate_.has_data();
-    const bool have_torque = load_torque_.has_data();
     bool finite = true;
     for (int i = 0; i < channels_; ++i) {
-      control::HybridControllerInput in;
-      in.x = Eigen::Vector3d(m.position[i], m.velocity[i], m.acceleration[i]);
-      in.x_d = Eigen::Vector3d(r.position[i], r.velocity[i], r.acceleration[i]);
-      if (have_rate) {
-        const JointState& d = reference_rate_.get();
-        in.x_d_dot = Eigen::Vector3d(d.position[i], d.velocity[i], d.acceleration[i]);
-      }
-      if (have_torque) {
-        in.tau = load_torque_.get().effort[i];
-        in.tau_dot = load_torque_.get().velocity[i];
-      }
+      const control::HybridControllerInput in = hybrid_input(r, m, reference_rate_, load_torque_, i);
       control::HybridControllerOutput o;
       controller_->step(in, o);
       out.value[i] = o.volts;

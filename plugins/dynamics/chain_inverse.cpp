@@ -1,0 +1,88 @@
+// dynamics.chain_inverse: the load torque a serial chain from a URDF puts on its motors,
+// τ = M q̈ + C q̇ + G by recursive Newton–Euler (components/chain/chain_dynamics.hpp), and its
+// rate dτ/dt along the trajectory, which the hybrid law's L·dτ/dt term needs. The chain's
+// generalisation of dynamics.two_link_inverse, with the same ports and modes.
+//   inputs:  reference      (JointState[n], rad: q_d, q̇_d, q̈_d)     mode desired
+//            reference_rate (JointState[n], rad/s: its derivative; acceleration = jerk q⃛_d)
+//            measured       (JointState[n], rad: q, q̇, q̈)            mode measured
+//   output:  load_torque    (JointState[n], N*m: effort = τ, velocity = dτ/dt in N·m/s,
+//                            position and acceleration 0)
+// n is the chain's joint count (the robot file's URDF, base_link to tip_link). dτ/dt is the
+// directional derivative of RNE along (q̇, q̈, q⃛), a fourth-order central difference exact in
+// q̇ and q̈ (docs/chain.md); in measured mode the jerk is still the reference's. Before its
+// inputs have data it publishes zeros; a non-finite result faults the run. step() never
+// allocates.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../common/chain_robot.hpp"
+#include "chain/chain_dynamics.hpp"
+#include "servoflow/sdk/plugin.hpp"
+
+namespace servoflow {
+namespace {
+
+enum class Mode { kDesired, kMeasured };
+
+class ChainInverseBlock : public Block {
+ public:
+  void declare_params(ParamSchema& s) override {
+    declare_chain_robot(s, &robot_file_);
+    s.add_enum("mode", &mode_, {{"desired", Mode::kDesired}, {"measured", Mode::kMeasured}},
+               "evaluate on the desired trajectory or on the measured state");
+    s.add("gravity", &gravity_, "gravity in the URDF's base frame", "m/s^2").size(3).finite();
+  }
+
+  void configure(ConfigureContext& ctx) override {
+    const ChainRobot robot = load_chain_robot(robot_file_);
+    n_ = robot.model.dof();
+    dynamics_.emplace(robot.model, Eigen::Vector3d(gravity_[0], gravity_[1], gravity_[2]));
+    for (auto* v : {&q_, &qd_, &qdd_, &qddd_, &tau_, &tau_dot_}) *v = Eigen::VectorXd::Zero(n_);
+    measured_mode_ = mode_ == Mode::kMeasured;
+    ctx.input("reference", reference_, n_, "rad", "desired q, q̇, q̈ (mode desired)").optional(measured_mode_);
+    ctx.input("reference_rate", reference_rate_, n_, "rad/s", "derivative of the reference; its acceleration is the jerk");
+    ctx.input("measured", measured_, n_, "rad", "measured q, q̇, q̈ (mode measured)").optional(!measured_mode_);
+    ctx.output("load_torque", load_torque_, n_, "N*m", "effort = τ (N·m), velocity = dτ/dt (N·m/s)");
+  }
+
+  Status step(const StepContext&) override {
+    JointState& out = load_torque_.value();
+    const Input<JointState>& source = measured_mode_ ? measured_ : reference_;
+    if (!source.has_data() || !reference_rate_.has_data()) {
+      out.effort.setZero();
+      out.velocity.setZero();
+      return Status::ok();
+    }
+    const JointState& x = source.get();
+    q_ = x.position.head(n_);
+    qd_ = x.velocity.head(n_);
+    qdd_ = x.acceleration.head(n_);
+    qddd_ = reference_rate_.get().acceleration.head(n_);
+    dynamics_->inverse_dynamics(q_, qd_, qdd_, tau_);
+    dynamics_->inverse_dynamics_rate(q_, qd_, qdd_, qddd_, tau_dot_);
+    out.effort.head(n_) = tau_;
+    out.velocity.head(n_) = tau_dot_;
+    return tau_.allFinite() && tau_dot_.allFinite() ? Status::ok() : Status::fault("non-finite load torque");
+  }
+
+ private:
+  std::string robot_file_;
+  Mode mode_ = Mode::kDesired;
+  std::vector<double> gravity_{0.0, 0.0, -9.81};
+  bool measured_mode_ = false;
+  int n_ = 0;
+  std::optional<chain::ChainDynamics> dynamics_;
+  Eigen::VectorXd q_, qd_, qdd_, qddd_, tau_, tau_dot_;
+  Input<JointState> reference_;
+  Input<JointState> reference_rate_;
+  Input<JointState> measured_;
+  Output<JointState> load_torque_;
+};
+
+}  // namespace
+}  // namespace servoflow
+
+SERVOFLOW_REGISTER_BLOCK(servoflow::ChainInverseBlock, "dynamics.chain_inverse",
+                         "serial chain from a URDF: load torque tau (RNE) and dtau/dt, on the desired or measured motion")
