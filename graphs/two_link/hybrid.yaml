@@ -62,6 +62,20 @@ nodes:
       load_torque: /two_link/load_torque_truth
 
 variants:
+  urdf:
+    description: the same arm from robot.urdf and robot_chain.yaml through the chain blocks
+      (dynamics.chain_inverse, control.hybrid_chain, plant.chain); list it before the others
+      (--variant urdf --variant no_feedforward), whose changes then apply to the chain blocks
+    nodes:
+      dynamics:
+        plugin: dynamics.chain_inverse
+        params: {robot: robot_chain.yaml, mode: desired}
+      controller:
+        plugin: control.hybrid_chain
+        params: {robot: robot_chain.yaml, k: [100, 16, 0], k_units: volts, variant: hybrid}
+      plant:
+        plugin: plant.chain
+        params: {robot: robot_chain.yaml, integration_step: 1e-5, initial: rest}
   no_computed_torque:
     description: feedback + feedforward, d not cancelled (the paper's Fig. 8)
     nodes: {controller: {params: {variant: no_computed_torque}}}
