@@ -2,7 +2,9 @@
 // hand-written arm blocks and once with the `urdf` variant of graphs/two_link/hybrid.yaml
 // (dynamics.chain_inverse, control.hybrid_chain, plant.chain on robot.urdf + robot_chain.yaml),
 // in lockstep through the real runtime; the experiment's own metrics must agree to 1e-6 rad.
-// No DDS (RunOptions::dds = false); domain 193 if it ever needs one.
+// The six-joint arm (graphs/arm6/joint_tracking.yaml, shortened to 1.5 s): the plant's RK4 step
+// against half of it, and the ablation of the two-link paper with a per-joint PID.
+// No DDS (RunOptions::dds = false); domains 193-194 if they ever need one.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "graph_csv.hpp"
 #include "servoflow/experiment.hpp"
 #include "servoflow/runner.hpp"
 
@@ -73,6 +76,78 @@ TEST(ChainGraph, EveryAblationRunOfTheUrdfArmEqualsTheHandWrittenOne) {
                 std::abs(hand[1].value - urdf[1].value), wall_hand, wall_urdf);
   }
   EXPECT_EQ(compared, 7 * 4);  // max and rms error of both joints in every run
+}
+
+// One run of the six-joint graph: max |q - q_d| per joint at the reference's time stamps, the
+// peak applied voltage, and the recording folder.
+struct Arm6Run {
+  double max_error[6] = {0, 0, 0, 0, 0, 0};
+  double worst = 0;  // over the joints
+  double peak_voltage = 0;
+  fs::path dir;
+};
+
+Arm6Run run_arm6(const std::string& variant) {
+  servoflow::RunOptions o;
+  o.graph_file = kSource + "/graphs/arm6/joint_tracking.yaml";
+  if (!variant.empty()) o.variants = {variant};
+  o.duration_s = 1.5;  // the rise and half a second of hold: both error peaks
+  o.domain = 194;
+  o.progress = false;
+  o.dds = false;
+  o.record_dir = (fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / "arm6" / (variant.empty() ? "hybrid" : variant)).string();
+  fs::remove_all(o.record_dir);
+  o.record_topics = {"/arm6/reference", "/arm6/plant_state", "/arm6/voltage"};
+  const servoflow::RunReport report = servoflow::run_graph(o);
+  EXPECT_EQ(report.exit_code, servoflow::kExitOk) << variant << ": " << report.message;
+  Arm6Run r;
+  r.dir = o.record_dir;
+  const auto ref = servoflow::test::read_graph_csv(r.dir / "arm6.reference.csv");
+  const auto plant = servoflow::test::read_graph_csv(r.dir / "arm6.plant_state.csv");
+  EXPECT_EQ(ref.t_text, plant.t_text) << "both at 1 kHz from t = 0";
+  for (int j = 0; j < 6; ++j) {
+    const std::string c = "position." + std::to_string(j);
+    for (std::size_t i = 0; i < ref.t.size() && i < plant.t.size(); ++i)
+      r.max_error[j] = std::max(r.max_error[j], std::abs(plant.at(c)[i] - ref.at(c)[i]));
+    r.worst = std::max(r.worst, r.max_error[j]);
+  }
+  const auto v = servoflow::test::read_graph_csv(r.dir / "arm6.voltage.csv");
+  for (int j = 0; j < 6; ++j)
+    for (double x : v.at("value." + std::to_string(j))) r.peak_voltage = std::max(r.peak_voltage, std::abs(x));
+  std::printf("[ arm6     ] %-20s max error per joint %.3e %.3e %.3e %.3e %.3e %.3e rad, peak %.2f V\n",
+              (variant.empty() ? "hybrid" : variant.c_str()), r.max_error[0], r.max_error[1], r.max_error[2],
+              r.max_error[3], r.max_error[4], r.max_error[5], r.peak_voltage);
+  return r;
+}
+
+TEST(Arm6Graph, TheRk4StepIsConvergedAndHybridBeatsTheAblationAndAPid) {
+  const Arm6Run hybrid = run_arm6("");
+  const Arm6Run fine = run_arm6("fine_step");
+  // RK4's error goes as h⁴, so the 0.5 ms run is off by 16/15 of its distance to the 0.25 ms
+  // one; measured 2.3e-8 rad over 3 s, against tracking errors of 1.6e-3 rad.
+  const auto a = servoflow::test::read_graph_csv(hybrid.dir / "arm6.plant_state.csv");
+  const auto b = servoflow::test::read_graph_csv(fine.dir / "arm6.plant_state.csv");
+  double step_error = 0;
+  for (int j = 0; j < 6; ++j) {
+    const std::string c = "position." + std::to_string(j);
+    for (std::size_t i = 0; i < a.t.size(); ++i) step_error = std::max(step_error, std::abs(a.at(c)[i] - b.at(c)[i]));
+  }
+  std::printf("[ arm6     ] RK4 at 0.5 ms against 0.25 ms: %.2e rad\n", step_error);
+  EXPECT_LT(step_error, 1e-7);
+  EXPECT_GT(step_error, 0.0) << "the variant changed the step";
+  // Hybrid: what is left is the 1 ms hold, about θ̇d times a period on every joint (θ̇d peaks at
+  // a π/T = 1.3-1.9 rad/s), far inside the 48 V supply.
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_GT(hybrid.max_error[j], 1e-3) << j;
+    EXPECT_LT(hybrid.max_error[j], 2.5e-3) << j;
+  }
+  EXPECT_LT(hybrid.peak_voltage, 0.7 * 48.0);
+  // The ablation and a per-joint PID on the same gains: each of them misses by at least five
+  // times more on its worst joint.
+  for (const char* v : {"no_computed_torque", "no_feedforward", "state_feedback_only", "pid"}) {
+    const Arm6Run r = run_arm6(v);
+    EXPECT_GT(r.worst, 5 * hybrid.worst) << v;
+  }
 }
 
 }  // namespace
