@@ -24,7 +24,7 @@ ChainPlant::ChainPlant(const ChainModel& model, const std::vector<JointDrive>& d
                                 std::to_string(dof_) + " joints (use match_drives)");
   const int n = dof_;
   for (auto* v : {&rotor_inertia_, &rotor_damping_, &torque_constant_, &back_emf_, &resistance_, &inductance_,
-                  &viscous_, &coulomb_, &coulomb_velocity_, &lower_, &upper_})
+                  &lower_, &upper_})
     v->resize(n);
   const double inf = std::numeric_limits<double>::infinity();
   for (int j = 0; j < n; ++j) {
@@ -40,9 +40,6 @@ ChainPlant::ChainPlant(const ChainModel& model, const std::vector<JointDrive>& d
     back_emf_(j) = m.load_back_emf_constant();
     resistance_(j) = d.motor.R;
     inductance_(j) = d.motor.L;
-    viscous_(j) = d.friction.viscous;
-    coulomb_(j) = d.friction.coulomb;
-    coulomb_velocity_(j) = d.friction.coulomb_velocity;
     const ChainJoint& cj = model.joints()[static_cast<std::size_t>(j)];
     const bool limited = config.joint_limits && cj.has_position_limits;
     lower_(j) = limited ? cj.lower : -inf;
@@ -64,8 +61,7 @@ ChainPlant::Outputs ChainPlant::make_outputs() const {
 }
 
 void ChainPlant::friction(ConstRef qd, Eigen::Ref<Eigen::VectorXd> f) const {
-  for (int j = 0; j < dof_; ++j)
-    f(j) = viscous_(j) * qd(j) + coulomb_(j) * std::tanh(qd(j) / coulomb_velocity_(j));
+  for (int j = 0; j < dof_; ++j) f(j) = drives_[static_cast<std::size_t>(j)].friction.torque(qd(j));
 }
 
 void ChainPlant::motor_torque(const State& s, Eigen::VectorXd& out) const {
@@ -103,10 +99,7 @@ void ChainPlant::load_torque_rate(const State& s, ConstRef v, Eigen::Ref<Eigen::
   // inverse_dynamics_rate is affine in the jerk with slope M(q): at zero jerk it leaves the part
   // the state already fixes.
   dynamics_.inverse_dynamics_rate(s.q, s.qd, o_.qdd, zero_, h_);
-  for (int j = 0; j < dof_; ++j) {
-    const double c = std::cosh(s.qd(j) / coulomb_velocity_(j));
-    slope_(j) = (viscous_(j) + coulomb_(j) / (coulomb_velocity_(j) * c * c)) * o_.qdd(j);  // f'(q̇) q̈
-  }
+  for (int j = 0; j < dof_; ++j) slope_(j) = drives_[static_cast<std::size_t>(j)].friction.slope(s.qd(j)) * o_.qdd(j);
   rhs_ = torque_constant_.cwiseProduct(ds_.i) - rotor_damping_.cwiseProduct(o_.qdd) - slope_ - h_;
   // forward_dynamics() of this state left M + diag(Jm/r²) factorised.
   jerk_ = dynamics_.last_factor().solve(rhs_);

@@ -85,7 +85,6 @@ class ChainPlant {
   ChainDynamics dynamics_;
   std::vector<JointDrive> drives_;
   Eigen::VectorXd rotor_inertia_, rotor_damping_, torque_constant_, back_emf_, resistance_, inductance_;
-  Eigen::VectorXd viscous_, coulomb_, coulomb_velocity_;
   Eigen::VectorXd lower_, upper_;  // ±inf where a joint has no limit (or limits are off)
   // Workspace.
   State k1_, k2_, k3_, k4_, stage_, ds_;

@@ -3,6 +3,7 @@
 #include <chain/chain_model.hpp>
 #include <motor/third_order_motor.hpp>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,13 @@ struct JointFriction {
   double viscous = 0.0;            // N·m·s/rad (N·s/m for a prismatic joint), >= 0
   double coulomb = 0.0;            // N·m (N), >= 0
   double coulomb_velocity = 0.01;  // rad/s (m/s), > 0: where the Coulomb term reaches 76 %
+
+  // tau_f(q̇) and its slope d tau_f / d q̇ (so d tau_f/dt = slope(q̇) q̈).
+  double torque(double qd) const { return viscous * qd + coulomb * std::tanh(qd / coulomb_velocity); }
+  double slope(double qd) const {
+    const double c = std::cosh(qd / coulomb_velocity);
+    return viscous + coulomb / (coulomb_velocity * c * c);
+  }
 };
 
 // What a URDF does not hold about one joint's drive: a geared PM DC motor with the third-order

@@ -12,6 +12,7 @@ graph: joint_tracking.yaml
 
 runs:
   - {name: hybrid, description: 'feedback, feedforward and computed-torque cancellation'}
+  - {name: no_friction_model, description: 'tau from RNE alone, friction left to the feedback', variants: [no_friction_model]}
   - {name: no_computed_torque, description: d not cancelled, variants: [no_computed_torque]}
   - {name: no_feedforward, description: no (sI - A) x_d path, variants: [no_feedforward]}
   - {name: state_feedback_only, description: the linear state feedback alone, variants: [state_feedback_only]}

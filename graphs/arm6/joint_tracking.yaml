@@ -1,7 +1,7 @@
 # The UR5e-class arm (robot.urdf, robot.yaml) tracking a joint-space cosine rise on all six
 # joints, from rest against gravity, with the two-link paper's hybrid computed torque (each joint
-# its own motor; τ, dτ/dt by RNE on the desired trajectory) at 1 kHz. Variant `pid`: a PID per
-# joint on the same position and speed gains instead. Gains and step: docs/chain.md#arm6.
+# its own motor; τ, dτ/dt by RNE plus the joints' friction on the desired trajectory) at 1 kHz.
+# Variants: the ablation, a PID per joint on the same gains. Gains, step: docs/chain.md#arm6.
 #   trajectory -> dynamics (τ, dτ/dt) -> controller -> driver -> plant -> controller
 graph: arm6_joint_tracking
 include: [robot.yaml]
@@ -15,7 +15,7 @@ nodes:
 
   dynamics:
     plugin: dynamics.chain_inverse
-    params: {robot: robot.yaml, mode: desired}
+    params: {robot: robot.yaml, mode: desired, friction: true}  # τ includes the joints' friction
     inputs: {reference: /arm6/reference, reference_rate: /arm6/reference_rate}
     outputs: {load_torque: /arm6/load_torque}
 
@@ -68,6 +68,9 @@ variants:
   state_feedback_only:
     description: the linear state feedback alone
     nodes: {controller: {params: {variant: state_feedback_only}}}
+  no_friction_model:
+    description: the hybrid law with τ from RNE alone (the joints' friction left to the feedback)
+    nodes: {dynamics: {params: {friction: false}}}
   fine_step:
     description: the plant at half the RK4 step, for the step's accuracy
     nodes: {plant: {params: {integration_step: 2.5e-4}}}

@@ -9,7 +9,8 @@
 //                            position and acceleration 0)
 // n is the chain's joint count (the robot file's URDF, base_link to tip_link). dτ/dt is the
 // directional derivative of RNE along (q̇, q̈, q⃛), a fourth-order central difference exact in
-// q̇ and q̈ (docs/chain.md); in measured mode the jerk is still the reference's. Before its
+// q̇ and q̈ (docs/chain.md); in measured mode the jerk is still the reference's. With
+// friction: true, τ also holds the robot file's joint friction (what plant.chain applies). Before its
 // inputs have data it publishes zeros; a non-finite result faults the run. step() never
 // allocates.
 
@@ -33,12 +34,15 @@ class ChainInverseBlock : public Block {
     s.add_enum("mode", &mode_, {{"desired", Mode::kDesired}, {"measured", Mode::kMeasured}},
                "evaluate on the desired trajectory or on the measured state");
     s.add("gravity", &gravity_, "gravity in the URDF's base frame", "m/s^2").size(3).finite();
+    s.add("friction", &friction_, "add the robot file's joint friction f(q̇) to τ, f'(q̇) q̈ to dτ/dt");
   }
 
   void configure(ConfigureContext& ctx) override {
     const ChainRobot robot = load_chain_robot(robot_file_);
     n_ = robot.model.dof();
     dynamics_.emplace(robot.model, Eigen::Vector3d(gravity_[0], gravity_[1], gravity_[2]));
+    friction_of_.clear();
+    for (const chain::JointDrive& d : robot.drives) friction_of_.push_back(d.friction);
     for (auto* v : {&q_, &qd_, &qdd_, &qddd_, &tau_, &tau_dot_}) *v = Eigen::VectorXd::Zero(n_);
     measured_mode_ = mode_ == Mode::kMeasured;
     ctx.input("reference", reference_, n_, "rad", "desired q, q̇, q̈ (mode desired)").optional(measured_mode_);
@@ -62,6 +66,12 @@ class ChainInverseBlock : public Block {
     qddd_ = reference_rate_.get().acceleration.head(n_);
     dynamics_->inverse_dynamics(q_, qd_, qdd_, tau_);
     dynamics_->inverse_dynamics_rate(q_, qd_, qdd_, qddd_, tau_dot_);
+    if (friction_)
+      for (int j = 0; j < n_; ++j) {
+        const chain::JointFriction& f = friction_of_[static_cast<std::size_t>(j)];
+        tau_(j) += f.torque(qd_(j));
+        tau_dot_(j) += f.slope(qd_(j)) * qdd_(j);
+      }
     out.effort.head(n_) = tau_;
     out.velocity.head(n_) = tau_dot_;
     return tau_.allFinite() && tau_dot_.allFinite() ? Status::ok() : Status::fault("non-finite load torque");
@@ -71,6 +81,8 @@ class ChainInverseBlock : public Block {
   std::string robot_file_;
   Mode mode_ = Mode::kDesired;
   std::vector<double> gravity_{0.0, 0.0, -9.81};
+  bool friction_ = false;
+  std::vector<chain::JointFriction> friction_of_;  // per joint, chain order
   bool measured_mode_ = false;
   int n_ = 0;
   std::optional<chain::ChainDynamics> dynamics_;

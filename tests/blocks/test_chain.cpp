@@ -68,6 +68,41 @@ TEST(ChainInverse, BindsTheTwoLinkInverseDynamicsOnRandomStates) {
   }
 }
 
+// With friction: true the load torque is the one plant.chain's gear delivers: the plant, started
+// on a moving state of the six-joint arm (whose robot file has friction), publishes τ = M q̈ +
+// C q̇ + G + f(q̇) from its forward dynamics; RNE on that state plus f must give it back. dτ/dt
+// gains exactly f'(q̇) q̈, from the robot file's viscous and tanh Coulomb terms.
+TEST(ChainInverse, WithFrictionGivesThePlantsGearTorque) {
+  auto plant = plugin_block("plant.chain");
+  plant.configure("{robot: " + kArm6Yaml + ", initial: state, initial_position: [0.3, -1.2, 1.0, -0.5, 0.8, 0.2], "
+                  "initial_velocity: [0.5, -0.4, 0.7, 0.005, -1.0, 0.9], initial_acceleration: [2, -1, 3, 1, -2, 4]}");
+  plant.activate();
+  ASSERT_TRUE(plant.step().is_ok());
+  const JointState truth = plant.output<JointState>("truth");
+  JointState rate = plant.message<JointState>("truth");
+  fill(rate.acceleration, {5, -3, 2, 1, 0, -4});
+  auto with = plugin_block("dynamics.chain_inverse");
+  with.configure("{robot: " + kArm6Yaml + ", mode: measured, friction: true}");
+  auto without = plugin_block("dynamics.chain_inverse");
+  without.configure("{robot: " + kArm6Yaml + ", mode: measured}");
+  for (BlockHarness* h : {&with, &without}) {
+    h->set_input("measured", truth);
+    h->set_input("reference_rate", rate);
+    ASSERT_TRUE(h->step().is_ok());
+    ASSERT_EQ(h->allocations(), 0);
+  }
+  const JointState& a = with.output<JointState>("load_torque");
+  const JointState& b = without.output<JointState>("load_torque");
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_NEAR(a.effort[j], truth.effort[j], 1e-9 * std::max(1.0, std::abs(truth.effort[j]))) << j;
+    const double viscous = j < 3 ? 0.95493 : 0.178254, coulomb = j < 3 ? 3.0 : 0.56, w = truth.velocity[j];
+    const double c = std::cosh(w / 0.01);
+    EXPECT_NEAR(a.effort[j] - b.effort[j], viscous * w + coulomb * std::tanh(w / 0.01), 1e-12) << j;
+    EXPECT_NEAR(a.velocity[j] - b.velocity[j], (viscous + coulomb / (0.01 * c * c)) * truth.acceleration[j], 1e-10)
+        << j;
+  }
+}
+
 // The same random voltages into both plants for 0.3 s at a 1 ms tick (ten 0.1 ms RK4 steps each).
 void expect_plants_agree(const std::string& chain_extra, const std::string& hand_extra) {
   auto chain = plugin_block("plant.chain");

@@ -84,6 +84,7 @@ struct Arm6Run {
   double max_error[6] = {0, 0, 0, 0, 0, 0};
   double worst = 0;  // over the joints
   double peak_voltage = 0;
+  double error_near_t[6] = {0, 0, 0, 0, 0, 0};  // q - q_d at t = 0.99 s, the rise's end
   fs::path dir;
 };
 
@@ -107,8 +108,10 @@ Arm6Run run_arm6(const std::string& variant) {
   EXPECT_EQ(ref.t_text, plant.t_text) << "both at 1 kHz from t = 0";
   for (int j = 0; j < 6; ++j) {
     const std::string c = "position." + std::to_string(j);
-    for (std::size_t i = 0; i < ref.t.size() && i < plant.t.size(); ++i)
+    for (std::size_t i = 0; i < ref.t.size() && i < plant.t.size(); ++i) {
       r.max_error[j] = std::max(r.max_error[j], std::abs(plant.at(c)[i] - ref.at(c)[i]));
+      if (ref.t_text[i] == "0.990000000") r.error_near_t[j] = plant.at(c)[i] - ref.at(c)[i];
+    }
     r.worst = std::max(r.worst, r.max_error[j]);
   }
   const auto v = servoflow::test::read_graph_csv(r.dir / "arm6.voltage.csv");
@@ -124,7 +127,7 @@ TEST(Arm6Graph, TheRk4StepIsConvergedAndHybridBeatsTheAblationAndAPid) {
   const Arm6Run hybrid = run_arm6("");
   const Arm6Run fine = run_arm6("fine_step");
   // RK4's error goes as h⁴, so the 0.5 ms run is off by 16/15 of its distance to the 0.25 ms
-  // one; measured 2.3e-8 rad over 3 s, against tracking errors of 1.6e-3 rad.
+  // one; measured 6.5e-8 rad, against tracking errors of 2e-5 rad and more.
   const auto a = servoflow::test::read_graph_csv(hybrid.dir / "arm6.plant_state.csv");
   const auto b = servoflow::test::read_graph_csv(fine.dir / "arm6.plant_state.csv");
   double step_error = 0;
@@ -133,20 +136,25 @@ TEST(Arm6Graph, TheRk4StepIsConvergedAndHybridBeatsTheAblationAndAPid) {
     for (std::size_t i = 0; i < a.t.size(); ++i) step_error = std::max(step_error, std::abs(a.at(c)[i] - b.at(c)[i]));
   }
   std::printf("[ arm6     ] RK4 at 0.5 ms against 0.25 ms: %.2e rad\n", step_error);
-  EXPECT_LT(step_error, 1e-7);
+  EXPECT_LT(step_error, 2e-7);
   EXPECT_GT(step_error, 0.0) << "the variant changed the step";
-  // Hybrid: what is left is the 1 ms hold, about θ̇d times a period on every joint (θ̇d peaks at
-  // a π/T = 1.3-1.9 rad/s), far inside the 48 V supply.
-  for (int j = 0; j < 6; ++j) {
-    EXPECT_GT(hybrid.max_error[j], 1e-3) << j;
-    EXPECT_LT(hybrid.max_error[j], 2.5e-3) << j;
-  }
+  // Hybrid with the joints' friction in τ: far inside the 48 V supply, tens of µrad (measured
+  // 2.3e-5 to 7.6e-5 rad).
+  EXPECT_LT(hybrid.worst, 1.5e-4);
   EXPECT_LT(hybrid.peak_voltage, 0.7 * 48.0);
-  // The ablation and a per-joint PID on the same gains: each of them misses by at least five
-  // times more on its worst joint.
+  // With τ from RNE alone the Coulomb friction is left to the feedback: near the rise's end
+  // (q̇d = 0.04 rad/s, tanh saturated, viscous part 1e-5 rad) every joint lags by f_c / (k_θ Km /
+  // (r R)), 3.0 / (860 · 3.1251) = 0.56 / (860 · 0.58333) = 1.116e-3 rad on both drive sizes.
+  const Arm6Run no_friction = run_arm6("no_friction_model");
+  const double amplitude[6] = {0.4, -0.3, 0.4, 0.5, 0.5, 0.6};
+  for (int j = 0; j < 6; ++j)
+    EXPECT_NEAR(-no_friction.error_near_t[j] * (amplitude[j] > 0 ? 1 : -1), 1.116e-3, 0.05 * 1.116e-3) << j;
+  // The ablation and a per-joint PID on the same gains miss by a hundred times more on their
+  // worst joint; the friction model alone is worth twenty.
+  EXPECT_GT(no_friction.worst, 10 * hybrid.worst);
   for (const char* v : {"no_computed_torque", "no_feedforward", "state_feedback_only", "pid"}) {
     const Arm6Run r = run_arm6(v);
-    EXPECT_GT(r.worst, 5 * hybrid.worst) << v;
+    EXPECT_GT(r.worst, 50 * hybrid.worst) << v;
   }
 }
 
