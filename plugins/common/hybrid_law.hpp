@@ -1,7 +1,10 @@
 #pragma once
 // What control.hybrid and control.hybrid_chain share: the law's variant and gain-unit choices,
-// and how one joint's controller input is read from the four ports, so both blocks give the same
+// its ports and how one joint's controller input is read from them, so both blocks give the same
 // voltages for the same motor. Included as "../common/hybrid_law.hpp".
+
+#include <cmath>
+#include <string>
 
 #include "control/hybrid_controller.hpp"
 #include "servoflow/sdk/block.hpp"
@@ -41,5 +44,44 @@ inline control::HybridControllerInput hybrid_input(const JointState& reference, 
   }
   return in;
 }
+
+// The law's ports: reference, reference_rate (needed with feedforward), measured, load_torque
+// (needed with the cancellation) in, command out, n channels each.
+struct HybridLawPorts {
+  Input<JointState> reference;
+  Input<JointState> reference_rate;
+  Input<JointState> measured;
+  Input<JointState> load_torque;
+  Output<ActuatorCommand> command;
+
+  void declare(ConfigureContext& ctx, int n, bool feedforward, bool cancellation) {
+    ctx.input("reference", reference, n, "rad", "desired θ, θ̇, θ̈");
+    ctx.input("reference_rate", reference_rate, n, "rad/s", "derivative of the reference; acceleration = θ⃛d")
+        .optional(!feedforward);
+    ctx.input("measured", measured, n, "rad", "measured or estimated θ, θ̇, θ̈");
+    ctx.input("load_torque", load_torque, n, "N*m", "effort = τ, velocity = dτ/dt (N·m/s)").optional(!cancellation);
+    ctx.output("command", command, n, "V", "motor voltage, saturated at ±voltage_limit");
+  }
+
+  // One tick: channel i's controller is controller_of(i). Zero commands before reference and
+  // measured have data; a fault on a non-finite command.
+  template <class ControllerOf> Status step(int n, const ControllerOf& controller_of) {
+    ActuatorCommand& out = command.value();
+    if (!reference.has_data() || !measured.has_data()) {
+      out.value.setZero();
+      return Status::ok();
+    }
+    const JointState& r = reference.get();
+    const JointState& m = measured.get();
+    bool finite = true;
+    for (int i = 0; i < n; ++i) {
+      control::HybridControllerOutput o;
+      controller_of(i).step(hybrid_input(r, m, reference_rate, load_torque, i), o);
+      out.value[i] = o.volts;
+      finite = finite && std::isfinite(o.volts);
+    }
+    return finite ? Status::ok() : Status::fault("non-finite hybrid controller input");
+  }
+};
 
 }  // namespace servoflow

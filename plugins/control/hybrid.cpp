@@ -73,31 +73,12 @@ class HybridBlock : public Block {
                    format_gains(controller_->gains_volts()));
     const bool ff = controller_->uses_feedforward();
     const bool ct = controller_->uses_cancellation();
-    ctx.input("reference", reference_, channels_, "rad", "desired θ, θ̇, θ̈");
-    ctx.input("reference_rate", reference_rate_, channels_, "rad/s", "derivative of the reference; acceleration = θ⃛d")
-        .optional(!ff);
-    ctx.input("measured", measured_, channels_, "rad", "measured or estimated θ, θ̇, θ̈");
-    ctx.input("load_torque", load_torque_, channels_, "N*m", "effort = τ, velocity = dτ/dt (N·m/s)").optional(!ct);
-    ctx.output("command", command_, channels_, "V", "motor voltage, saturated at ±voltage_limit");
+    ports_.declare(ctx, channels_, ff, ct);
   }
 
   Status step(const StepContext&) override {
-    ActuatorCommand& out = command_.value();
-    if (!reference_.has_data() || !measured_.has_data()) {
-      out.value.setZero();
-      return Status::ok();
-    }
-    const JointState& r = reference_.get();
-    const JointState& m = measured_.get();
-    bool finite = true;
-    for (int i = 0; i < channels_; ++i) {
-      const control::HybridControllerInput in = hybrid_input(r, m, reference_rate_, load_torque_, i);
-      control::HybridControllerOutput o;
-      controller_->step(in, o);
-      out.value[i] = o.volts;
-      finite = finite && std::isfinite(o.volts);
-    }
-    return finite ? Status::ok() : Status::fault("non-finite hybrid controller input");
+    // One law for every channel: they share the motor.
+    return ports_.step(channels_, [this](int) -> const control::HybridController& { return *controller_; });
   }
 
  private:
@@ -134,11 +115,7 @@ class HybridBlock : public Block {
   double voltage_limit_ = 24.0;
   motor::ThirdOrderMotorParams motor_;
   std::optional<control::HybridController> controller_;
-  Input<JointState> reference_;
-  Input<JointState> reference_rate_;
-  Input<JointState> measured_;
-  Input<JointState> load_torque_;
-  Output<ActuatorCommand> command_;
+  HybridLawPorts ports_;
 };
 
 }  // namespace

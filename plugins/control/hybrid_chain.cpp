@@ -61,33 +61,13 @@ class HybridChainBlock : public Block {
     controller_.emplace(c);
     const bool ff = controller_->uses_feedforward();
     const bool ct = controller_->uses_cancellation();
-    ctx.input("reference", reference_, n_, "rad", "desired θ, θ̇, θ̈");
-    ctx.input("reference_rate", reference_rate_, n_, "rad/s", "derivative of the reference; acceleration = θ⃛d")
-        .optional(!ff);
-    ctx.input("measured", measured_, n_, "rad", "measured or estimated θ, θ̇, θ̈");
-    ctx.input("load_torque", load_torque_, n_, "N*m", "effort = τ, velocity = dτ/dt (N·m/s)").optional(!ct);
-    ctx.output("command", command_, n_, "V", "motor voltage, saturated at ±voltage_limit");
+    ports_.declare(ctx, n_, ff, ct);
   }
 
   Status step(const StepContext&) override {
-    ActuatorCommand& out = command_.value();
-    if (!reference_.has_data() || !measured_.has_data()) {
-      out.value.setZero();
-      return Status::ok();
-    }
-    const JointState& r = reference_.get();
-    const JointState& m = measured_.get();
-    bool finite = true;
     // Joint by joint as control.hybrid reads its channels (ẋ_d from reference_rate), so a chain
     // of the two-link motors gives that block's voltages exactly.
-    for (int j = 0; j < n_; ++j) {
-      const control::HybridControllerInput in = hybrid_input(r, m, reference_rate_, load_torque_, j);
-      control::HybridControllerOutput o;
-      controller_->joint(j).step(in, o);
-      out.value[j] = o.volts;
-      finite = finite && std::isfinite(o.volts);
-    }
-    return finite ? Status::ok() : Status::fault("non-finite hybrid controller input");
+    return ports_.step(n_, [this](int i) -> const control::HybridController& { return controller_->joint(i); });
   }
 
  private:
@@ -99,11 +79,7 @@ class HybridChainBlock : public Block {
   double voltage_limit_ = 0.0;
   int n_ = 0;
   std::optional<control::HybridChainController> controller_;
-  Input<JointState> reference_;
-  Input<JointState> reference_rate_;
-  Input<JointState> measured_;
-  Input<JointState> load_torque_;
-  Output<ActuatorCommand> command_;
+  HybridLawPorts ports_;
 };
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../common/chain_robot.hpp"
+#include "../common/inverse_dynamics_ports.hpp"
 #include "chain/chain_dynamics.hpp"
 #include "servoflow/sdk/plugin.hpp"
 
@@ -44,26 +45,18 @@ class ChainInverseBlock : public Block {
     friction_of_.clear();
     for (const chain::JointDrive& d : robot.drives) friction_of_.push_back(d.friction);
     for (auto* v : {&q_, &qd_, &qdd_, &qddd_, &tau_, &tau_dot_}) *v = Eigen::VectorXd::Zero(n_);
-    measured_mode_ = mode_ == Mode::kMeasured;
-    ctx.input("reference", reference_, n_, "rad", "desired q, q̇, q̈ (mode desired)").optional(measured_mode_);
-    ctx.input("reference_rate", reference_rate_, n_, "rad/s", "derivative of the reference; its acceleration is the jerk");
-    ctx.input("measured", measured_, n_, "rad", "measured q, q̇, q̈ (mode measured)").optional(!measured_mode_);
-    ctx.output("load_torque", load_torque_, n_, "N*m", "effort = τ (N·m), velocity = dτ/dt (N·m/s)");
+    ports_.declare(ctx, n_, mode_ == Mode::kMeasured);
   }
 
   Status step(const StepContext&) override {
-    JointState& out = load_torque_.value();
-    const Input<JointState>& source = measured_mode_ ? measured_ : reference_;
-    if (!source.has_data() || !reference_rate_.has_data()) {
-      out.effort.setZero();
-      out.velocity.setZero();
-      return Status::ok();
-    }
-    const JointState& x = source.get();
+    const JointState* motion = ports_.motion();
+    if (!motion) return Status::ok();
+    const JointState& x = *motion;
+    JointState& out = ports_.load_torque.value();
     q_ = x.position.head(n_);
     qd_ = x.velocity.head(n_);
     qdd_ = x.acceleration.head(n_);
-    qddd_ = reference_rate_.get().acceleration.head(n_);
+    qddd_ = ports_.jerk().acceleration.head(n_);
     dynamics_->inverse_dynamics(q_, qd_, qdd_, tau_);
     dynamics_->inverse_dynamics_rate(q_, qd_, qdd_, qddd_, tau_dot_);
     if (friction_)
@@ -83,14 +76,10 @@ class ChainInverseBlock : public Block {
   std::vector<double> gravity_{0.0, 0.0, -9.81};
   bool friction_ = false;
   std::vector<chain::JointFriction> friction_of_;  // per joint, chain order
-  bool measured_mode_ = false;
   int n_ = 0;
   std::optional<chain::ChainDynamics> dynamics_;
   Eigen::VectorXd q_, qd_, qdd_, qddd_, tau_, tau_dot_;
-  Input<JointState> reference_;
-  Input<JointState> reference_rate_;
-  Input<JointState> measured_;
-  Output<JointState> load_torque_;
+  InverseDynamicsPorts ports_;
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "../common/inverse_dynamics_ports.hpp"
 #include "../common/two_link_arm_params.hpp"
 #include "dynamics/two_link_arm.hpp"
 #include "servoflow/sdk/plugin.hpp"
@@ -35,26 +36,18 @@ class InverseDynamicsBlock : public Block {
 
   void configure(ConfigureContext& ctx) override {
     arm_.emplace(arm_params_.model);
-    measured_mode_ = mode_ == Mode::kMeasured;
-    ctx.input("reference", reference_, kJoints, "rad", "desired q, q̇, q̈ (mode desired)").optional(measured_mode_);
-    ctx.input("reference_rate", reference_rate_, kJoints, "rad/s", "derivative of the reference; its acceleration is the jerk");
-    ctx.input("measured", measured_, kJoints, "rad", "measured q, q̇, q̈ (mode measured)").optional(!measured_mode_);
-    ctx.output("load_torque", load_torque_, kJoints, "N*m", "effort = τ (N·m), velocity = dτ/dt (N·m/s)");
+    ports_.declare(ctx, kJoints, mode_ == Mode::kMeasured);
   }
 
   Status step(const StepContext&) override {
-    JointState& out = load_torque_.value();
-    const Input<JointState>& source = measured_mode_ ? measured_ : reference_;
-    if (!source.has_data() || !reference_rate_.has_data()) {
-      out.effort.setZero();
-      out.velocity.setZero();
-      return Status::ok();
-    }
-    const JointState& x = source.get();
+    const JointState* motion = ports_.motion();
+    if (!motion) return Status::ok();
+    const JointState& x = *motion;
+    JointState& out = ports_.load_torque.value();
     const Eigen::Vector2d q = x.position.head<2>();
     const Eigen::Vector2d qd = x.velocity.head<2>();
     const Eigen::Vector2d qdd = x.acceleration.head<2>();
-    const Eigen::Vector2d qddd = reference_rate_.get().acceleration.head<2>();
+    const Eigen::Vector2d qddd = ports_.jerk().acceleration.head<2>();
     out.effort.head<2>() = arm_->inverse_dynamics(q, qd, qdd);
     out.velocity.head<2>() = arm_->inverse_dynamics_derivative(q, qd, qdd, qddd);
     return out.effort.allFinite() && out.velocity.allFinite() ? Status::ok()
@@ -65,12 +58,8 @@ class InverseDynamicsBlock : public Block {
   static constexpr int kJoints = 2;
   TwoLinkArmParams arm_params_;
   Mode mode_ = Mode::kDesired;
-  bool measured_mode_ = false;
   std::optional<dynamics::TwoLinkArm> arm_;
-  Input<JointState> reference_;
-  Input<JointState> reference_rate_;
-  Input<JointState> measured_;
-  Output<JointState> load_torque_;
+  InverseDynamicsPorts ports_;
 };
 
 }  // namespace
