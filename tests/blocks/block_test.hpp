@@ -31,6 +31,13 @@ template <class V> void fill(V& v, std::initializer_list<double> values) {
   for (double x : values) v[i++] = static_cast<typename V::Scalar>(x);
 }
 
+// An ActuatorCommand for input `port` with the given values on its first channels.
+inline ActuatorCommand actuator(const BlockHarness& h, const std::string& port, std::initializer_list<double> values) {
+  ActuatorCommand m = h.message<ActuatorCommand>(port);
+  fill(m.value, values);
+  return m;
+}
+
 // `servoflow board-emu ARGS` on a pseudo-terminal; `device` is its path ("" if it did not start).
 struct BoardEmulator {
   explicit BoardEmulator(std::vector<std::string> args)
