@@ -15,7 +15,7 @@ target_compile_definitions(test_blocks PRIVATE
   SERVOFLOW_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins"
   SERVOFLOW_BINARY="$<TARGET_FILE:servoflow>")
 add_dependencies(test_blocks servoflow)  # the serial-board blocks talk to `servoflow board-emu`
-foreach(family control driver dynamics estimator filters kinematics math plant pwm_map sources trajectory test)
+foreach(family control driver dynamics estimator filters kinematics math plant pwm_map sources systems trajectory test)
   add_dependencies(test_blocks servoflow_plugin_${family})
 endforeach()
 gtest_discover_tests(test_blocks PROPERTIES LABELS blocks DISCOVERY_TIMEOUT 60)

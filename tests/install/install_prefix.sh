@@ -13,7 +13,7 @@ for f in bin/servoflow lib/libservoflow.so lib/libservoflow_board_link.so lib/se
   [ -e "$prefix/$f" ] || { echo "FAIL: $prefix/$f was not installed"; exit 1; }
 done
 n=$(ls "$prefix"/lib/servoflow/plugins/libservoflow_*.so | wc -l)
-[ "$n" -eq 11 ] || { echo "FAIL: $n plugin libraries installed, expected the 11 families"; exit 1; }
+[ "$n" -eq 12 ] || { echo "FAIL: $n plugin libraries installed, expected the 12 families"; exit 1; }
 for t in test stray; do
   [ ! -e "$prefix/lib/servoflow/plugins/libservoflow_$t.so" ] || { echo "FAIL: the test plugin $t was installed"; exit 1; }
 done

@@ -19,7 +19,7 @@ ldd "$sf" >ldd.txt
 grep -qF "libservoflow.so => $prefix/bin/../lib/libservoflow.so" ldd.txt || fail "ldd: $(grep servoflow ldd.txt)"
 
 "$sf" plugins >plugins.txt
-[ "$(grep -c "^[a-z_]*  ($prefix/lib/servoflow/plugins/libservoflow_" plugins.txt)" -eq 11 ] || fail "plugins: $(cat plugins.txt)"
+[ "$(grep -c "^[a-z_]*  ($prefix/lib/servoflow/plugins/libservoflow_" plugins.txt)" -eq 12 ] || fail "plugins: $(cat plugins.txt)"
 "$sf" plugins control.pid >pid.txt
 grep -qF "anti_windup: choice, default clamp; one of: clamp | back_calculation | none" pid.txt ||
   fail "servoflow plugins control.pid: $(cat pid.txt)"

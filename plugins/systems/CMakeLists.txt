@@ -1,0 +1,1 @@
+servoflow_plugin_family(DEPS servoflow::systems)
