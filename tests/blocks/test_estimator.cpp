@@ -1,11 +1,13 @@
 // The estimator family: estimator.encoder against the count-to-angle closed form and backward
 // differences; estimator.cable's forward kinematics against the drum angles of a known pose
 // (inverse kinematics, a second method); estimator.serial_board reading `servoflow board-emu`'s
-// encoders while driver.serial_board turns its motors.
+// encoders while driver.serial_board turns its motors; estimator.kalman's gain against the
+// discrete Riccati equation's and estimator.luenberger's deadbeat convergence on a simulated plant.
 
 #include <cmath>
 
 #include "block_test.hpp"
+#include "estimation/dare.hpp"
 #include "kinematics/cable_robot.hpp"
 
 namespace servoflow::test {
@@ -129,6 +131,90 @@ TEST(SerialBoardEstimator, CountsFollowTheDrivenMotorsAndGiveTheAngle) {
   drv.deactivate();
   EXPECT_NE(est.configure_error("{device: " + emu.device + ", load_cells: 2, load_cell_scale: [1]}")
                 .find("key 'load_cell_scale': expected 2 (load_cells) numbers or none, found 1"),
+            std::string::npos);
+}
+
+// --- estimator.kalman, estimator.luenberger ----------------------------------------------------
+
+// A constant-velocity model sampled at 10 ms, position measured.
+const char* const kTrackModel =
+    "a: [[1, 0.01], [0, 1]], c: [[1, 0]], q: [[1e-6, 0], [0, 1e-4]], r: [[1e-4]], time: discrete,"
+    " position_state: 0, velocity_state: 1, measurement_unit: m, estimate_unit: m";
+
+Eigen::MatrixXd track_gain() {
+  Eigen::MatrixXd a(2, 2), c(1, 2), q(2, 2), r(1, 1);
+  a << 1, 0.01, 0, 1;
+  c << 1, 0;
+  q << 1e-6, 0, 0, 1e-4;
+  r << 1e-4;
+  return estimation::steady_state_kalman(a, c, q, r).gain;
+}
+
+TEST(KalmanBlock, GainConvergesToTheRiccatiGainAndTheInnovationIsPublished) {
+  // From P0 = I, 3000 updates with y = 0 keep the estimate at 0; then y = 1 is an innovation of
+  // exactly 1 and moves the estimate by the gain K, which by then is the DARE's steady gain.
+  auto h = plugin_block("estimator.kalman");
+  h.configure(std::string("{") + kTrackModel + ", p0: [[1, 0], [0, 1]]}");
+  EXPECT_EQ(h.inputs().size(), 1u);  // no B: no input port
+  h.activate();
+  for (int k = 0; k < 3000; ++k) {
+    h.set_input("measurement", actuator(h, "measurement", {0.0}));
+    ASSERT_TRUE(h.step().is_ok());
+    ASSERT_EQ(h.allocations(), 0);
+  }
+  h.set_input("measurement", actuator(h, "measurement", {1.0}));
+  ASSERT_TRUE(h.step().is_ok());
+  const Eigen::MatrixXd K = track_gain();
+  EXPECT_EQ(h.output<ActuatorCommand>("innovation").value[0], 1.0);
+  EXPECT_NEAR(h.output<ActuatorCommand>("state").value[0], K(0, 0), 1e-12 * K.norm());
+  EXPECT_NEAR(h.output<ActuatorCommand>("state").value[1], K(1, 0), 1e-12 * K.norm());
+  EXPECT_EQ(h.output<JointState>("estimate").position[0], h.output<ActuatorCommand>("state").value[0]);
+  EXPECT_EQ(h.output<JointState>("estimate").velocity[0], h.output<ActuatorCommand>("state").value[1]);
+  EXPECT_EQ(h.output_spec("estimate").unit, "m");
+}
+
+TEST(KalmanBlock, WithoutP0ItStartsInTheSteadyState) {
+  auto h = plugin_block("estimator.kalman");
+  h.configure(std::string("{") + kTrackModel + "}");
+  h.activate();
+  h.set_input("measurement", actuator(h, "measurement", {1.0}));
+  ASSERT_TRUE(h.step().is_ok());
+  const Eigen::MatrixXd K = track_gain();
+  EXPECT_NEAR(h.output<ActuatorCommand>("state").value[0], K(0, 0), 1e-12 * K.norm());
+  EXPECT_NEAR(h.output<ActuatorCommand>("state").value[1], K(1, 0), 1e-12 * K.norm());
+  EXPECT_NE(plugin_block("estimator.kalman")
+                .configure_error(std::string("{") + kTrackModel + ", velocity_state: 2}")
+                .find("velocity_state 2 is not a state"),
+            std::string::npos);
+  EXPECT_NE(plugin_block("estimator.kalman").configure_error("{a: [[1]], c: [[1]], q: [[1]], r: [[-1]], time: discrete}"),
+            "");
+}
+
+TEST(LuenbergerBlock, DeadbeatObserverIsExactAfterTwoSteps) {
+  // Error poles at z = 0 for a 2-state plant: (A - L C)^2 = 0, so from tick 2 on the predictor
+  // estimate equals the simulated state (and the current one from tick 1), to rounding.
+  for (const char* form : {"predictor", "current"}) {
+    auto h = plugin_block("estimator.luenberger");
+    h.configure(std::string("{a: [[1, 0.1], [0, 0.9]], b: [[0], [0.1]], c: [[1, 0]], time: discrete, form: ") + form +
+                ", poles: [[0, 0], [0, 0]]}");
+    h.activate();
+    Eigen::Vector2d x(0.3, -0.2);
+    const bool predictor = std::string(form) == "predictor";
+    for (int k = 0; k < 20; ++k) {
+      const double u = std::sin(0.7 * k);
+      h.set_input("input", actuator(h, "input", {u}));
+      h.set_input("measurement", actuator(h, "measurement", {x(0)}));
+      ASSERT_TRUE(h.step().is_ok());
+      ASSERT_EQ(h.allocations(), 0);
+      const ChannelVector& e = h.output<ActuatorCommand>("state").value;
+      if (k >= (predictor ? 2 : 1)) {
+        EXPECT_NEAR(e[0], x(0), 1e-13) << form << " " << k;
+        EXPECT_NEAR(e[1], x(1), 1e-12) << form << " " << k;
+      }
+      x = Eigen::Vector2d(x(0) + 0.1 * x(1), 0.9 * x(1) + 0.1 * u);
+    }
+  }
+  EXPECT_NE(plugin_block("estimator.luenberger").configure_error("{a: [[1]], b: [[1]], c: [[1]]}").find("poles"),
             std::string::npos);
 }
 
