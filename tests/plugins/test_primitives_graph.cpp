@@ -6,7 +6,10 @@
 //   - graphs/examples/motor_kalman.yaml: estimator.kalman on the quantised encoder angle and the
 //     applied voltage. The recorded estimate is the Kalman filter run here on the recorded
 //     angle and voltage, and its speed error against the plant's truth is stated beside
-//     estimator.encoder's raw finite differences and its 200 Hz filtered speed.
+//     estimator.encoder's raw finite differences and its 200 Hz filtered speed;
+//   - graphs/examples/motor_model.yaml: a sources.chirp voltage into plant.dc_motor and into the
+//     same motor as a systems.state_space model: the model's speed is the plant's at every
+//     sample, within the plant's RK4 error.
 
 #include <gtest/gtest.h>
 
@@ -148,6 +151,24 @@ TEST(PrimitivesGraph, KalmanSpeedFromEncoderCountsBeatsFiniteDifferences) {
   // error of the filtered differences, which beat the raw ones.
   EXPECT_LT(e_kalman, 0.5 * e_filtered);
   EXPECT_LT(e_filtered, e_raw);
+}
+
+TEST(PrimitivesGraph, StateSpaceModelOfTheMotorFollowsThePlantUnderAChirp) {
+  const fs::path dir = run("motor_model", 146, {"/motor/plant_state", "/motor/model_speed", "/motor/voltage"});
+  const GraphCsv model = read_graph_csv(dir / "motor.model_speed.csv");
+  const GraphCsv truth = read_graph_csv(dir / "motor.plant_state.csv");
+  ASSERT_EQ(model.t.size(), 4001u);
+  const auto rows = join(model, truth);
+  double worst = 0, peak = 0;
+  for (std::size_t i = 0; i < model.t.size(); ++i) {
+    worst = std::max(worst, std::abs(model.v("value.0", i) - truth.v("velocity.0", rows[i])));
+    peak = std::max(peak, std::abs(truth.v("velocity.0", rows[i])));
+  }
+  std::printf("motor_model: peak speed %.3f rad/s, max |model - plant| %.3g rad/s\n", peak, worst);
+  // ZOH is exact for the held voltage, so what remains is the plant's RK4 error: measured
+  // 1.3e-10 rad/s at a 4.8 rad/s peak.
+  EXPECT_GT(peak, 1.0);
+  EXPECT_LT(worst, 1e-10 * peak);
 }
 
 }  // namespace
