@@ -87,11 +87,16 @@ class SignalBlock : public Block {
 };
 
 // Inputs in0, in1, ... of sizes[j] channels and an output `out`, all of one message type: the
-// ports of math.sum and math.concat.
+// ports of math.sum, math.product and math.concat.
 class SignalInputs {
  public:
   void declare(ConfigureContext& ctx, SignalMessage message, const std::vector<int>& sizes, int out_size,
                const std::string& unit, const std::vector<std::string>& descriptions, const std::string& out_description) {
+    declare(ctx, message, sizes, out_size, unit, descriptions, unit, out_description);
+  }
+  void declare(ConfigureContext& ctx, SignalMessage message, const std::vector<int>& sizes, int out_size,
+               const std::string& unit, const std::vector<std::string>& descriptions, const std::string& out_unit,
+               const std::string& out_description) {
     message_ = message;
     const std::size_t n = sizes.size();
     command_in_ = std::vector<Input<ActuatorCommand>>(n);  // sized once: the runtime keeps pointers
@@ -101,8 +106,8 @@ class SignalInputs {
       if (message_ == SignalMessage::kJointState) ctx.input(name, joint_in_[j], sizes[j], unit, descriptions[j]);
       else ctx.input(name, command_in_[j], sizes[j], unit, descriptions[j]);
     }
-    if (message_ == SignalMessage::kJointState) ctx.output("out", joint_out_, out_size, unit, out_description);
-    else ctx.output("out", command_out_, out_size, unit, out_description);
+    if (message_ == SignalMessage::kJointState) ctx.output("out", joint_out_, out_size, out_unit, out_description);
+    else ctx.output("out", command_out_, out_size, out_unit, out_description);
   }
   // f(input, field, in_field, out_field) for every input in order and every field, once every
   // input has data; false (out untouched) before.

@@ -73,6 +73,21 @@ TEST(MathSum, SignedSumOverThreeInputs) {
   EXPECT_NE(plugin_block("math.sum").configure_error("{signs: \"+x\"}").find("each + or -"), std::string::npos);
 }
 
+TEST(MathProduct, ProductsAndQuotientsWithTheOutputUnit) {
+  auto h = plugin_block("math.product");
+  h.configure("{channels: 2, operations: \"**/\", input_unit: \"1\", output_unit: V}");
+  EXPECT_EQ(h.output_spec("out").unit, "V");
+  h.set_input("in0", actuator(h, "in0", {3.0, -2.0}));
+  h.set_input("in1", actuator(h, "in1", {0.5, 4.0}));
+  h.set_input("in2", actuator(h, "in2", {4.0, 0.25}));
+  ASSERT_TRUE(h.step().is_ok());
+  EXPECT_EQ(h.allocations(), 0);
+  EXPECT_EQ(out(h)[0], 3.0 * 0.5 / 4.0);
+  EXPECT_EQ(out(h)[1], -2.0 * 4.0 / 0.25);
+  EXPECT_NE(plugin_block("math.product").configure_error("{operations: \"*+\"}").find("each * or /"),
+            std::string::npos);
+}
+
 TEST(MathSaturation, PerChannelLimitsAndOpenSides) {
   auto h = plugin_block("math.saturation");
   h.configure("{channels: 3, lowers: [-1, 0, -.inf], uppers: [1, 2, 0.5]}");
