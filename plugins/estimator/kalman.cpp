@@ -4,6 +4,9 @@
 // ZOH, Q by Van Loan). Each tick: update with the measurement when it is new, publish x(k|k)
 // and the innovation y - C x(k|k-1), then predict with this tick's input. P0 empty starts at
 // the steady-state prior covariance (the DARE solution), so the gain is steady from the start.
+// `publish: predicted` has no direct feedthrough, so a controller may close its loop through the
+// estimate: the runtime latches the inputs of the instant before (y_{k-1}, u_{k-1}), the block
+// updates and predicts with them and publishes x(k|k-1), the estimate of this tick's state.
 //   inputs:  measurement (ActuatorCommand[p], measurement_unit), input (ActuatorCommand[m], input_unit; m > 0)
 //   outputs: state (ActuatorCommand[n], state_unit), estimate (JointState[1], estimate_unit),
 //            innovation (ActuatorCommand[p], measurement_unit)
@@ -20,9 +23,12 @@ namespace servoflow {
 namespace {
 
 enum class Time { kContinuous, kDiscrete };
+enum class Publish { kFiltered, kPredicted };
 
 class KalmanBlock : public StateEstimateBlock {
  public:
+  bool direct_feedthrough() const override { return publish_ == Publish::kFiltered; }
+
   void declare_params(ParamSchema& s) override {
     s.add("a", &a_, "A (n x n), 1/s if continuous").non_empty().finite().required();
     s.add("b", &b_, "B (n x m); empty: no input").finite();
@@ -36,6 +42,8 @@ class KalmanBlock : public StateEstimateBlock {
     s.add("p0", &p0_, "initial covariance (n x n); empty = the steady-state prior covariance").finite();
     s.add_enum("time", &time_, {{"continuous", Time::kContinuous}, {"discrete", Time::kDiscrete}},
                "continuous (discretised at the block's period) or discrete model");
+    s.add_enum("publish", &publish_, {{"filtered", Publish::kFiltered}, {"predicted", Publish::kPredicted}},
+               "filtered: x(k|k) from this tick's measurement; predicted: x(k|k-1), no direct feedthrough");
     add_estimate_params(s);
   }
 
@@ -73,9 +81,10 @@ class KalmanBlock : public StateEstimateBlock {
       ok = filter_->update(measurement_.get().value);
       innovation_.value().value = filter_->innovation();
     }
-    publish(filter_->state());
+    if (publish_ == Publish::kFiltered) publish(filter_->state());
     if (has_input_) ok = filter_->predict(input()) && ok;
     else filter_->predict();
+    if (publish_ == Publish::kPredicted) publish(filter_->state());
     return ok ? Status::ok() : Status::fault("Kalman filter: non-finite measurement or input");
   }
 
@@ -83,6 +92,7 @@ class KalmanBlock : public StateEstimateBlock {
   std::vector<std::vector<double>> a_, b_, c_, q_, r_, p0_;
   std::vector<double> x0_;
   Time time_ = Time::kContinuous;
+  Publish publish_ = Publish::kFiltered;
   Eigen::VectorXd x0_vec_;
   Eigen::MatrixXd p0_mat_;
   bool has_input_ = false;

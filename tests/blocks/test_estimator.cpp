@@ -190,6 +190,19 @@ TEST(KalmanBlock, WithoutP0ItStartsInTheSteadyState) {
             "");
 }
 
+TEST(KalmanBlock, PredictedIsTheNextStatesEstimateWithoutFeedthrough) {
+  // From the steady state, y = 1 moves x(0|0) to K and x(1|0) to A K.
+  auto h = plugin_block("estimator.kalman");
+  h.configure(std::string("{") + kTrackModel + ", publish: predicted}");
+  EXPECT_FALSE(h.block().direct_feedthrough());
+  h.activate();
+  h.set_input("measurement", actuator(h, "measurement", {1.0}));
+  ASSERT_TRUE(h.step().is_ok());
+  const Eigen::MatrixXd K = track_gain();
+  EXPECT_NEAR(h.output<ActuatorCommand>("state").value[0], K(0, 0) + 0.01 * K(1, 0), 1e-12 * K.norm());
+  EXPECT_NEAR(h.output<ActuatorCommand>("state").value[1], K(1, 0), 1e-12 * K.norm());
+}
+
 TEST(LuenbergerBlock, DeadbeatObserverIsExactAfterTwoSteps) {
   // Error poles at z = 0 for a 2-state plant: (A - L C)^2 = 0, so from tick 2 on the predictor
   // estimate equals the simulated state (and the current one from tick 1), to rounding.

@@ -7,6 +7,8 @@
 //     applied voltage. The recorded estimate is the Kalman filter run here on the recorded
 //     angle and voltage, and its speed error against the plant's truth is stated beside
 //     estimator.encoder's raw finite differences and its 200 Hz filtered speed;
+//   - graphs/examples/motor_kalman_loop.yaml: the same filter, publishing its prediction (no
+//     direct feedthrough), closes motor_pid's loop instead of the encoder's differences;
 //   - graphs/examples/motor_model.yaml: a sources.chirp voltage into plant.dc_motor and into the
 //     same motor as a systems.state_space model: the model's speed is the plant's at every
 //     sample, within the plant's RK4 error.
@@ -169,6 +171,26 @@ TEST(PrimitivesGraph, StateSpaceModelOfTheMotorFollowsThePlantUnderAChirp) {
   // 1.3e-10 rad/s at a 4.8 rad/s peak.
   EXPECT_GT(peak, 1.0);
   EXPECT_LT(worst, 1e-10 * peak);
+}
+
+TEST(PrimitivesGraph, MotorPidClosesItsLoopThroughTheKalmanPrediction) {
+  const fs::path dir = run("motor_kalman_loop", 147, {"/motor/reference", "/motor/plant_state", "/motor/kalman_estimate"});
+  const GraphCsv ref = read_graph_csv(dir / "motor.reference.csv");
+  const GraphCsv est = read_graph_csv(dir / "motor.kalman_estimate.csv");
+  const GraphCsv truth = read_graph_csv(dir / "motor.plant_state.csv");
+  ASSERT_EQ(ref.t.size(), 3001u);
+  const auto rows = join(ref, truth);
+  double worst = 0, speed = 0;
+  for (std::size_t i = 0; i < ref.t.size(); ++i) {
+    worst = std::max(worst, std::abs(truth.v("position.0", rows[i]) - ref.v("position.0", i)));
+    speed = std::max(speed, std::abs(truth.v("velocity.0", rows[i]) - est.v("velocity.0", i)));
+  }
+  std::printf("motor_kalman_loop: max |reference - angle| = %.2f mrad, max speed error %.3f rad/s\n", 1e3 * worst,
+              speed);
+  // Measured: 11.6 mrad (motor_pid on the encoder's 200 Hz speed: 11.7) and 0.30 rad/s.
+  EXPECT_LT(worst, 0.015);
+  EXPECT_LT(speed, 0.45);
+  EXPECT_NEAR(truth.v("position.0", rows.back()), 1.0, 2 * 2 * M_PI / 4096);
 }
 
 }  // namespace
