@@ -3,8 +3,9 @@
 # by a logarithmic chirp beside plant.dc_motor (RK4 at 10 kHz) on the same voltage. With D = 0
 # the model has no direct feedthrough and ticks like the plant, so both publish the speed at
 # t_k from the voltage held over the tick before: tests/plugins/test_primitives_graph.cpp
-# compares them sample by sample.
-#   chirp -> /motor/voltage -> plant (truth), model (speed)
+# compares them sample by sample, and the graph computes their difference itself (math.field,
+# math.sum).
+#   chirp -> /motor/voltage -> plant (truth), model (speed); speed - truth.speed -> /motor/model_error
 graph: motor_model
 include: [motor.yaml]
 clock: {mode: lockstep, period: 1ms, duration: 4s}
@@ -35,7 +36,18 @@ nodes:
     inputs: {in: /motor/voltage}
     outputs: {out: /motor/model_speed}
 
+  plant_speed:
+    plugin: math.field
+    params: {field: velocity, unit: rad}
+    inputs: {in: /motor/plant_state}
+    outputs: {out: /motor/plant_speed}
+  error:
+    plugin: math.sum
+    params: {signs: "+-", unit: rad/s}
+    inputs: {in0: /motor/model_speed, in1: /motor/plant_speed}
+    outputs: {out: /motor/model_error}
+
 processes:
   source: [chirp]
   rig: [plant]
-  model: [model]
+  model: [model, plant_speed, error]

@@ -11,7 +11,8 @@
 //     direct feedthrough), closes motor_pid's loop instead of the encoder's differences;
 //   - graphs/examples/motor_model.yaml: a sources.chirp voltage into plant.dc_motor and into the
 //     same motor as a systems.state_space model: the model's speed is the plant's at every
-//     sample, within the plant's RK4 error.
+//     sample, within the plant's RK4 error, and the graph's own difference (math.field,
+//     math.sum) is that difference exactly.
 
 #include <gtest/gtest.h>
 
@@ -156,14 +157,19 @@ TEST(PrimitivesGraph, KalmanSpeedFromEncoderCountsBeatsFiniteDifferences) {
 }
 
 TEST(PrimitivesGraph, StateSpaceModelOfTheMotorFollowsThePlantUnderAChirp) {
-  const fs::path dir = run("motor_model", 146, {"/motor/plant_state", "/motor/model_speed", "/motor/voltage"});
+  const fs::path dir =
+      run("motor_model", 146, {"/motor/plant_state", "/motor/model_speed", "/motor/voltage", "/motor/model_error"});
   const GraphCsv model = read_graph_csv(dir / "motor.model_speed.csv");
+  const GraphCsv error = read_graph_csv(dir / "motor.model_error.csv");
   const GraphCsv truth = read_graph_csv(dir / "motor.plant_state.csv");
   ASSERT_EQ(model.t.size(), 4001u);
+  ASSERT_EQ(error.t_text, model.t_text);
   const auto rows = join(model, truth);
   double worst = 0, peak = 0;
   for (std::size_t i = 0; i < model.t.size(); ++i) {
-    worst = std::max(worst, std::abs(model.v("value.0", i) - truth.v("velocity.0", rows[i])));
+    const double d = model.v("value.0", i) - truth.v("velocity.0", rows[i]);
+    EXPECT_EQ(error.v("value.0", i), d) << model.t_text[i];  // math.field and math.sum, exactly
+    worst = std::max(worst, std::abs(d));
     peak = std::max(peak, std::abs(truth.v("velocity.0", rows[i])));
   }
   std::printf("motor_model: peak speed %.3f rad/s, max |model - plant| %.3g rad/s\n", peak, worst);
