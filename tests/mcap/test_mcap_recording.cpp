@@ -55,11 +55,17 @@ MessageType type_named(const std::string& ros2_name) {
 class McapRecording : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    csv_ = output_dir("run_csv");
-    mcap_ = output_dir("run_mcap");
+    // Per process: ctest runs each test of this suite in a process of its own, maybe side by side.
+    const std::string pid = std::to_string(getpid());
+    csv_ = output_dir("run_csv_" + pid);
+    mcap_ = output_dir("run_mcap_" + pid);
     const RunReport a = record(csv_, "csv"), b = record(mcap_, "mcap");
     ASSERT_EQ(a.exit_code, kExitOk) << a.message;
     ASSERT_EQ(b.exit_code, kExitOk) << b.message;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(csv_);
+    fs::remove_all(mcap_);
   }
   static std::string csv_, mcap_;
 };
@@ -107,12 +113,13 @@ TEST_F(McapRecording, KeepsTheRunsDescriptionAndEachChannelsSourceAndUnit) {
 }
 
 TEST_F(McapRecording, EqualLockstepRunsGiveEqualFiles) {
-  const std::string again = output_dir("run_mcap_again");
+  const std::string again = output_dir("run_mcap_again_" + std::to_string(getpid()));
   const RunReport r = record(again, "mcap");
   ASSERT_EQ(r.exit_code, kExitOk) << r.message;
   const std::string a = bytes_of(fs::path(mcap_) / "run.mcap"), b = bytes_of(fs::path(again) / "run.mcap");
   EXPECT_GT(a.size(), 100000u);
   EXPECT_TRUE(a == b) << "the two files differ";
+  fs::remove_all(again);
 }
 
 TEST_F(McapRecording, FoxglovesReaderGetsEverySampleOfTheCsvRecording) {
@@ -160,7 +167,8 @@ TEST_F(McapRecording, PlotReadsTheMcapFolder) {
 }
 
 // A realtime run (DDS domain 218) killed mid-run: no summary, every chunk written until then
-// readable, the samples in it consecutive from the first.
+// readable, the samples in it consecutive from the first. Its driver takes a 5 s freshness bound
+// so that a loaded machine's stall does not end the run before it is killed.
 TEST(McapRecordingKilled, IsReadableUpToItsLastChunk) {
   const std::string dir = output_dir("run_mcap_killed");
   const fs::path file = fs::path(dir) / "run.mcap";
@@ -170,7 +178,7 @@ TEST(McapRecordingKilled, IsReadableUpToItsLastChunk) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     dup2(devnull, STDERR_FILENO);
     execl(SERVOFLOW_BINARY, SERVOFLOW_BINARY, "run", kGraph, "--mode", "realtime", "--duration", "60", "--domain", "218",
-          "--record", dir.c_str(), "--format", "mcap", static_cast<char*>(nullptr));
+          "--record", dir.c_str(), "--format", "mcap", "--set", "driver.max_age=5s", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Until a few timed chunks are on disk (about 0.4 s of the run); 30 s is only a give-up bound.
