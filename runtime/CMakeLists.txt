@@ -57,7 +57,7 @@ target_include_directories(servoflow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(servoflow_runtime
   PUBLIC servoflow_sdk
-  PRIVATE servoflow_msgs servoflow::safety servoflow::statistics yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads PkgConfig::HTTPLIB
+  PRIVATE servoflow_msgs servoflow::safety servoflow::statistics servoflow::identification yaml-cpp spdlog::spdlog Boost::filesystem Threads::Threads PkgConfig::HTTPLIB
           OpenSSL::Crypto PkgConfig::ZSTD ZLIB::ZLIB
           ${CMAKE_DL_LIBS})
 # Only the build tree's folders are compiled in; an installed library finds its files beside

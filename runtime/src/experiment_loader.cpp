@@ -32,6 +32,7 @@ const char* metric_kind_name(MetricKind kind) {
     case MetricKind::rms_norm_error: return "rms_norm_error";
     case MetricKind::max_path_distance: return "max_path_distance";
     case MetricKind::rms_path_distance: return "rms_path_distance";
+    case MetricKind::frequency_response_error: return "frequency_response_error";
   }
   return "?";
 }
@@ -39,7 +40,8 @@ const char* metric_kind_name(MetricKind kind) {
 bool is_error_metric(MetricKind kind) {
   return kind == MetricKind::max_abs_error || kind == MetricKind::rms_error || kind == MetricKind::mean_abs_error ||
          kind == MetricKind::max_norm_error || kind == MetricKind::rms_norm_error ||
-         kind == MetricKind::max_path_distance || kind == MetricKind::rms_path_distance;
+         kind == MetricKind::max_path_distance || kind == MetricKind::rms_path_distance ||
+         kind == MetricKind::frequency_response_error;  // its reference is the input
 }
 
 const char* plot_kind_name(PlotKind kind) {
@@ -49,6 +51,7 @@ const char* plot_kind_name(PlotKind kind) {
     case PlotKind::xy: return "xy";
     case PlotKind::box: return "box";
     case PlotKind::scatter: return "scatter";
+    case PlotKind::bode: return "bode";
   }
   return "?";
 }
@@ -72,14 +75,19 @@ const std::vector<std::string> kRunKeys = {"name", "description", "variants", "s
 const std::vector<std::string> kMetricKinds = {"max_abs_error", "rms_error", "mean_abs_error", "max_abs",
                                                "min", "max", "mean", "any_abs_at_least",
                                                "max_norm_error", "rms_norm_error", "max_path_distance",
-                                               "rms_path_distance"};  // in MetricKind's order
+                                               "rms_path_distance", "frequency_response_error"};  // in MetricKind's order
 const std::vector<std::string> kMetricKeys = {"name", "kind", "topic", "field", "fields", "reference", "reference_field",
-                                              "reference_fields", "unit", "description", "threshold", "scale", "window", "worst"};
-const std::vector<std::string> kPlotKinds = {"time", "error", "xy", "box", "scatter"};  // in PlotKind's order
+                                              "reference_fields", "unit", "description", "threshold", "scale", "window", "worst",
+                                              "frequencies", "period", "skip_periods", "numerator", "denominator",
+                                              "delay", "max_frequency"};
+const std::vector<std::string> kResponseKeys = {"frequencies", "period", "skip_periods", "numerator", "denominator",
+                                                "delay", "max_frequency"};
+const std::vector<std::string> kPlotKinds = {"time", "error", "xy", "box", "scatter", "bode"};  // in PlotKind's order
 const std::vector<std::string> kPlotKeys = {"name", "kind", "title", "topic", "field", "fields", "labels", "reference",
                                             "reference_field", "reference_fields", "reference_label", "x_field", "y_field", "runs",
                                             "xlabel", "ylabel", "unit", "window"};
 const std::vector<std::string> kWindowKeys = {"from", "to"};
+const std::vector<std::string> kBodeKeys = {"name", "kind", "title", "metric", "panel", "runs", "xlabel", "ylabel"};
 
 using experiment_yaml::contains;
 using experiment_yaml::safe_name;
@@ -132,6 +140,40 @@ class Parser : public experiment_yaml::ExperimentParser {
     }
   }
 
+  bool numbers(const YAML::Node& n, const std::string& key, std::vector<double>& out) {
+    if (!n.IsSequence() || n.size() == 0) {
+      error(n, key, "expected a non-empty list of numbers, found " + describe(n));
+      return false;
+    }
+    out.assign(n.size(), 0.0);
+    bool ok = true;
+    for (std::size_t i = 0; i < n.size(); ++i) ok = number(n[i], key + "." + std::to_string(i), out[i]) && ok;
+    return ok;
+  }
+
+  // frequency_response_error: the excitation's lines and period, and the model to compare with.
+  void response_keys(const YAML::Node& n, const std::string& ctx, MetricSpec& m) {
+    for (const char* k : {"frequencies", "period", "numerator", "denominator"})
+      if (!n[k]) error(n, ctx + k, "missing: kind frequency_response_error needs frequencies, period, numerator and denominator");
+    if (n["frequencies"] && numbers(n["frequencies"], ctx + "frequencies", m.frequencies))
+      for (double f : m.frequencies)
+        if (!(f > 0)) error(n["frequencies"], ctx + "frequencies", "every line is a frequency > 0 Hz");
+    if (n["period"] && number(n["period"], ctx + "period", m.period) && !(m.period > 0))
+      error(n["period"], ctx + "period", "expected the excitation's period in seconds, > 0");
+    if (n["numerator"]) numbers(n["numerator"], ctx + "numerator", m.numerator);
+    if (n["denominator"] && numbers(n["denominator"], ctx + "denominator", m.denominator) &&
+        std::all_of(m.denominator.begin(), m.denominator.end(), [](double a) { return a == 0; }))
+      error(n["denominator"], ctx + "denominator", "the denominator is zero");
+    double skip = 1;
+    if (n["skip_periods"] && number(n["skip_periods"], ctx + "skip_periods", skip)) {
+      if (skip < 0 || skip != std::floor(skip)) error(n["skip_periods"], ctx + "skip_periods", "expected a whole number >= 0");
+      m.skip_periods = static_cast<int>(skip);
+    }
+    if (n["delay"]) number(n["delay"], ctx + "delay", m.delay);
+    if (n["max_frequency"]) number(n["max_frequency"], ctx + "max_frequency", m.max_frequency);
+    if (m.fields.size() > 1) error(n["fields"], ctx + "fields", "a frequency response has one output field");
+  }
+
   void record_where(const YAML::Node& n, std::map<std::string, ExperimentWhere>& key_where) {
     for (auto it = n.begin(); it != n.end(); ++it) key_where[it->first.Scalar()] = where_of(file_, it->second);
   }
@@ -177,6 +219,8 @@ class Parser : public experiment_yaml::ExperimentParser {
       if (is_error_metric(static_cast<MetricKind>(i))) error_kinds.push_back(kMetricKinds[i]);
     for (const char* k : {"reference", "reference_field", "reference_fields"}) only_for(n, ctx, k, kind, error_kinds);
     only_for(n, ctx, "threshold", kind, {"any_abs_at_least"});
+    for (const auto& k : kResponseKeys) only_for(n, ctx, k, kind, {"frequency_response_error"});
+    if (m.kind == MetricKind::frequency_response_error) response_keys(n, ctx, m);
     if (is_error_metric(m.kind)) {
       if (!n["reference"]) error(n, ctx + "reference", "missing: kind " + kind + " compares topic with a reference topic");
       else if (string(n["reference"], ctx + "reference", m.reference) && m.reference[0] != '/')
@@ -194,6 +238,25 @@ class Parser : public experiment_yaml::ExperimentParser {
     }
   }
 
+  // kind: bode draws a frequency_response_error metric (checked once every metric is parsed).
+  void bode_plot(const YAML::Node& n, const std::string& ctx, PlotSpec& p) {
+    check_keys(n, ctx, kBodeKeys, "a bode plot");
+    if (!n["metric"]) error(n, ctx + "metric", "missing: the frequency_response_error metric whose lines are drawn");
+    else string(n["metric"], ctx + "metric", p.metric);
+    std::string panel = "magnitude";
+    if (n["panel"] && string(n["panel"], ctx + "panel", panel) && panel != "magnitude" && panel != "phase")
+      error(n["panel"], ctx + "panel", "unknown panel '" + panel + "'; " + valid_list(panel, {"magnitude", "phase"}));
+    p.phase = panel == "phase";
+    for (const char* k : {"title", "xlabel", "ylabel"}) {
+      if (!n[k]) continue;
+      std::string v;
+      string(n[k], ctx + k, v);
+      (std::string(k) == "title" ? p.title : std::string(k) == "xlabel" ? p.xlabel : p.ylabel) = v;
+    }
+    if (p.title.empty()) p.title = p.name;
+    if (n["runs"] && !(n["runs"].IsScalar() && n["runs"].Scalar() == "all")) strings(n["runs"], ctx + "runs", p.runs);
+  }
+
   void plot(const YAML::Node& n, const std::string& ctx, PlotSpec& p) {
     p.where = where_of(file_, n);
     record_where(n, p.key_where);
@@ -203,6 +266,7 @@ class Parser : public experiment_yaml::ExperimentParser {
     for (std::size_t i = 0; i < kPlotKinds.size(); ++i)
       if (kind == kPlotKinds[i]) p.kind = static_cast<PlotKind>(i);
     if (p.kind == PlotKind::box || p.kind == PlotKind::scatter) return experiment_yaml::parse_study_plot(*this, n, ctx, p);
+    if (p.kind == PlotKind::bode) return bode_plot(n, ctx, p);
     check_keys(n, ctx, kPlotKeys, "a plot");
     if (!n["topic"]) error(n, ctx + "topic", "missing: the recorded topic to draw");
     else if (string(n["topic"], ctx + "topic", p.topic) && p.topic[0] != '/')
@@ -376,6 +440,14 @@ ExperimentSpec load_experiment(const std::string& path) {
       if (!n.IsMap() || i >= x.plots.size()) continue;
       const PlotSpec& s = x.plots[i++];
       if (s.kind == PlotKind::box || s.kind == PlotKind::scatter) continue;
+      if (s.kind == PlotKind::bode && !s.metric.empty()) {
+        std::vector<std::string> responses;
+        for (const auto& m : x.metrics)
+          if (m.kind == MetricKind::frequency_response_error) responses.push_back(m.name);
+        if (!contains(responses, s.metric))
+          p.error(n["metric"], "plots." + s.name + ".metric",
+                  "no frequency_response_error metric '" + s.metric + "'; " + valid_list(s.metric, responses));
+      }
       for (const auto& r : s.runs)
         if (!contains(run_names, r) && !std::binary_search(planned.begin(), planned.end(), r))
           p.error(n["runs"], "plots." + s.name + ".runs",

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "diagnostics.hpp"
+#include "identification/multisine_response.hpp"
 #include "servoflow/experiment.hpp"
 #include "servoflow/recording.hpp"
 
@@ -56,6 +57,7 @@ struct Accumulator {
       case MetricKind::min: return lo;
       case MetricKind::max: return hi;
       case MetricKind::any_abs_at_least: return hit ? 1.0 : 0.0;
+      case MetricKind::frequency_response_error: break;  // evaluated apart, from the lines
     }
     return 0;
   }
@@ -106,7 +108,59 @@ bool is_path_metric(MetricKind k) {
   return k == MetricKind::max_path_distance || k == MetricKind::rms_path_distance;
 }
 
+constexpr double kPi = 3.14159265358979323846;
+
 }  // namespace
+
+std::complex<double> model_response(const MetricSpec& m, double frequency_hz) {
+  const std::complex<double> s(0.0, 2.0 * kPi * frequency_hz);
+  auto horner = [&](const std::vector<double>& c) {
+    std::complex<double> v = 0.0;
+    for (double a : c) v = v * s + a;
+    return v;
+  };
+  return horner(m.numerator) / horner(m.denominator) * std::exp(-s * m.delay);
+}
+
+std::vector<FrequencyLine> measure_frequency_response(const MetricSpec& m, const std::string& run_dir) {
+  const TopicRecording in = read_topic(run_dir, m.reference);
+  const TopicRecording out = read_topic(run_dir, m.topic);
+  const std::vector<double>& u_all = in.column(m.reference_fields.at(0));
+  const std::vector<double>& y_all = out.column(m.fields.at(0));
+  // The output at each input stamp inside the window (the metrics' join), from the first input
+  // stamp that has an output sample. Of input rows sharing a stamp the first counts: the later
+  // ones are re-publications (a driver's safe state when the run stops).
+  std::vector<double> u, y;
+  std::vector<std::int64_t> t;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < in.rows(); ++i) {
+    while (j < out.rows() && out.t_ns[j] <= in.t_ns[i]) ++j;
+    if (j == 0 || !m.window.contains(in.t_ns[i]) || (!t.empty() && in.t_ns[i] == t.back())) continue;
+    u.push_back(u_all[i]);
+    y.push_back(y_all[j - 1]);
+    t.push_back(in.t_ns[i]);
+  }
+  if (t.size() < 2) throw RecordingError(m.reference + ": fewer than 2 samples joined with " + m.topic);
+  const std::int64_t step = t[1] - t[0];
+  for (std::size_t i = 2; i < t.size(); ++i)
+    if (t[i] - t[i - 1] != step)
+      throw RecordingError(m.reference + ": stamps are not uniform (" + std::to_string(step) + " ns, then " +
+                           std::to_string(t[i] - t[i - 1]) + " ns at row " + std::to_string(i) +
+                           "): the DFT of whole periods needs one sample period");
+  identification::MultisineResponseConfig c;
+  c.sample_period = static_cast<double>(step) * 1e-9;
+  const double samples = m.period / c.sample_period;
+  if (std::abs(samples - std::round(samples)) > 1e-6)
+    throw RecordingError("period " + std::to_string(m.period) + " s is not a whole number of " +
+                         std::to_string(c.sample_period) + " s samples");
+  c.period_samples = static_cast<int>(std::lround(samples));
+  c.skip_periods = m.skip_periods;
+  c.line_frequencies_hz = m.frequencies;
+  std::vector<FrequencyLine> lines;
+  for (const auto& e : identification::estimate_multisine_response(u, y, c))
+    lines.push_back({e.frequency_hz, e.response, model_response(m, e.frequency_hz), e.standard_error, e.coherence});
+  return lines;
+}
 
 std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std::string& run_dir) {
   std::map<std::string, std::shared_ptr<TopicRecording>> cache;
@@ -130,6 +184,21 @@ std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std:
       v.ok = false;
       v.error = spec.diagnostic(key_or_entry(m, key), "metrics." + m.name + "." + key, message);
     };
+    if (m.kind == MetricKind::frequency_response_error) {
+      try {
+        v.ok = true;
+        for (const FrequencyLine& l : measure_frequency_response(m, run_dir)) {
+          if (l.frequency_hz > m.max_frequency) continue;
+          v.value = std::max(v.value, std::abs(l.measured - l.model) / std::abs(l.model));
+          ++v.samples;
+        }
+        if (v.samples == 0) fail("max_frequency", "no line at or below max_frequency");
+      } catch (const std::exception& e) {  // a recording or identification error
+        fail("topic", e.what());
+      }
+      out.push_back(std::move(v));
+      continue;
+    }
     const TopicRecording* t = topic(m.topic);
     const TopicRecording* r = is_error_metric(m.kind) ? topic(m.reference) : nullptr;
     Accumulator acc{m.kind, m.threshold};

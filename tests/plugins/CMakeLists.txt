@@ -6,9 +6,10 @@ file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_plugins ${sources})
 # The ICaSbot graph test computes the continuous reference from the components (trajectory, kinematics).
 # test_robot_file builds the ICaSbot plant from the robot file (plants, pwm_map, dynamics).
-# test_primitives_graph recomputes the filter and Kalman filter blocks' outputs (filters, estimation).
+# test_primitives_graph recomputes the filter and Kalman filter blocks' outputs (filters, estimation);
+# test_frequency_response_graph the motor's ZOH response (systems).
 target_link_libraries(test_plugins PRIVATE servoflow::runtime servoflow::trajectory servoflow::kinematics servoflow::plants
-                      servoflow::pwm_map servoflow::dynamics servoflow::filters servoflow::estimation GTest::gtest GTest::gtest_main)
+                      servoflow::pwm_map servoflow::dynamics servoflow::filters servoflow::estimation servoflow::systems GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_plugins PRIVATE
   SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SERVOFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/recordings")

@@ -260,7 +260,12 @@ PlotOutcome draw_plots(const ExperimentSpec& x, const std::vector<RunState>& run
         continue;
       }
       plot::Figure fig;
-      plot::build_series(p, recs, fig);
+      if (p.kind == PlotKind::bode) {
+        const auto m = std::find_if(x.metrics.begin(), x.metrics.end(), [&](const MetricSpec& s) { return s.name == p.metric; });
+        plot::build_bode(p, *m, recs, fig);  // the loader checked that the metric exists
+      } else {
+        plot::build_series(p, recs, fig);
+      }
       figures.emplace_back(std::move(fig), (out / (p.name + ".png")).string());
       drawn.push_back(&p);
     } catch (const std::exception& e) {

@@ -6,7 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <complex>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
@@ -162,6 +165,48 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+// x ± 360° k nearest to `near` [deg].
+double on_branch(double x, double near) { return x + 360.0 * std::round((near - x) / 360.0); }
+
+}  // namespace
+
+void build_bode(const PlotSpec& spec, const MetricSpec& metric, const std::vector<RunRecording>& runs, Figure& fig) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  auto value = [&](std::complex<double> h) { return spec.phase ? std::arg(h) * kDeg : 20.0 * std::log10(std::abs(h)); };
+  fig.title = spec.title;
+  fig.xlabel = spec.xlabel.empty() ? "frequency [Hz]" : spec.xlabel;
+  fig.ylabel = spec.ylabel.empty() ? (spec.phase ? "phase [deg]" : "magnitude [dB]") : spec.ylabel;
+  fig.log_x = true;
+  const double f0 = *std::min_element(metric.frequencies.begin(), metric.frequencies.end());
+  const double f1 = *std::max_element(metric.frequencies.begin(), metric.frequencies.end());
+  Series model{"model", {}, {}, true, false};
+  constexpr int kPoints = 400;
+  for (int i = 0; i <= kPoints; ++i) {
+    const double f = f0 * std::pow(f1 / f0, static_cast<double>(i) / kPoints);
+    double v = value(model_response(metric, f));
+    if (spec.phase && !model.y.empty()) v = on_branch(v, model.y.back());  // unwrap
+    model.x.push_back(f);
+    model.y.push_back(v);
+  }
+  for (const auto& r : runs) {
+    Series s{r.label + " (measured)", {}, {}, false, true};
+    for (const FrequencyLine& l : measure_frequency_response(metric, r.dir)) {
+      double v = value(l.measured);
+      if (spec.phase) {  // the model's unwrapped phase at this line picks the branch
+        const auto it = std::lower_bound(model.x.begin(), model.x.end(), l.frequency_hz);
+        const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(it - model.x.begin()), model.x.size() - 1);
+        v = on_branch(v, on_branch(value(l.model), model.y[k]));
+      }
+      s.x.push_back(l.frequency_hz);
+      s.y.push_back(v);
+    }
+    fig.series.push_back(std::move(s));
+  }
+  fig.series.push_back(std::move(model));
+}
+
+namespace {
+
 // A file name in single quotes (no escapes; a quote is doubled).
 std::string path_literal(const std::string& s) {
   std::string out = "'";
@@ -287,6 +332,7 @@ std::string figure_script(const Figure& fig, const std::string& out_file, const 
   gp += "set ylabel " + quoted(fig.ylabel) + "\n";
   gp += "set grid\nset key outside right top\nset mxtics\nset mytics\n";
   gp += "set format y \"%g\"\n";
+  if (fig.log_x) gp += "set logscale x\nset format x \"%g\"\n";
   if (fig.equal_axes) gp += "set size ratio -1\n";
   else if (fig.boxes.empty() && !(fig.series.size() && fig.series[0].points)) gp += "set autoscale xfix\n";  // time axes end where the data end
   gp += plot_cmd + "\nunset output\nreset\n";

@@ -32,6 +32,7 @@ struct Figure {
   std::vector<Series> series;
   std::vector<Box> boxes;   // a box plot (then no series)
   bool equal_axes = false;  // paths: one metre is as long on both axes
+  bool log_x = false;       // Bode plots: a logarithmic frequency axis
 };
 
 // A run to draw: its legend name and its recording folder.
@@ -48,6 +49,11 @@ std::string axis_label(const std::string& text, const std::string& unit);
 // field's label when there are several fields or labels were given. xlabel/ylabel/title of
 // `figure` are filled from spec when empty.
 void build_series(const PlotSpec& spec, const std::vector<RunRecording>& runs, Figure& figure);
+
+// A bode plot: the measured lines of `metric` (a frequency_response_error) in every run as
+// points, its model as a dashed curve, in dB or in degrees (unwrapped along the model, each
+// measured phase on the model's branch). Throws what measure_frequency_response throws.
+void build_bode(const PlotSpec& spec, const MetricSpec& metric, const std::vector<RunRecording>& runs, Figure& figure);
 
 // Writes out_file (.png or .svg). Throws std::runtime_error with gnuplot's own message.
 // Series longer than 4000 points are drawn from the min and max of each of 2000 buckets, which

@@ -12,6 +12,7 @@
 // evaluate_metrics() in the same format, at the metric's key.
 
 #include <cstdint>
+#include <complex>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -57,7 +58,9 @@ enum class MetricKind {
   max_path_distance,  // max over the measured samples of their distance to the reference's PATH:
                       // the polyline through the reference's samples in the fields' space (the
                       // normal distance to the path; unlike the errors above, timing does not count)
-  rms_path_distance   // sqrt(mean over the measured samples of that distance squared)
+  rms_path_distance,  // sqrt(mean over the measured samples of that distance squared)
+  frequency_response_error  // max over the lines up to max_frequency of |Ĥ − H|/|H|: Ĥ measured
+                            // from a multi-sine run (reference = input, topic = output), H the model
 };
 const char* metric_kind_name(MetricKind kind);
 bool is_error_metric(MetricKind kind);
@@ -76,6 +79,15 @@ struct MetricSpec {
   bool worst_is_min = false;                  // a study's "worst" is the largest value, or (worst: min,
                                               // the default for kind min) the smallest
   TimeWindow window;
+  // frequency_response_error: the excitation's lines [Hz] on the DFT bins of `period` [s], whole
+  // periods dropped first, and the model H(s) = numerator/denominator (descending powers of s)
+  // times exp(−s·delay) (delay [s]: e.g. half a sample for the hold), compared up to max_frequency.
+  std::vector<double> frequencies;
+  double period = 0;
+  int skip_periods = 1;
+  std::vector<double> numerator, denominator;
+  double delay = 0;
+  double max_frequency = std::numeric_limits<double>::infinity();
   ExperimentWhere where;                      // of the metric's entry
   std::map<std::string, ExperimentWhere> key_where;  // of each key's value
 };
@@ -94,7 +106,8 @@ enum class PlotKind {
   error,   // reference - measured against t (the metrics' join)
   xy,      // y_field against x_field of topic (a path, e.g. x-z of a task-space topic)
   box,     // studies: a metric's distribution per case (p5, p25, p50, p75, p95 and the worst)
-  scatter  // studies: a metric against a study parameter, one point per run, a colour per case
+  scatter,  // studies: a metric against a study parameter, one point per run, a colour per case
+  bode      // a frequency_response_error metric's measured lines and its model: magnitude or phase
 };
 const char* plot_kind_name(PlotKind kind);
 
@@ -109,7 +122,8 @@ struct PlotSpec {
   std::vector<std::string> reference_fields;
   std::string reference_label = "reference";  // its legend (plus the field's label)
   std::string x_field, y_field;          // xy
-  std::string metric;                    // box, scatter
+  std::string metric;                    // box, scatter, bode
+  bool phase = false;                    // bode: `panel: phase` (degrees), else magnitude (dB)
   std::string parameter;                 // scatter: a key of the study's sweep or monte_carlo
   std::vector<std::string> runs;         // empty = every run; box, scatter: the cases drawn
   std::string xlabel, ylabel, unit;      // axis text; unit is appended as " [unit]"
@@ -207,6 +221,22 @@ struct MetricValue {
   std::size_t samples = 0;  // samples (times fields) that took part
   std::string error;        // when !ok: a diagnostic naming the metric's key in the file
 };
+
+// One line of a measured frequency response beside the model's value there.
+struct FrequencyLine {
+  double frequency_hz = 0;
+  std::complex<double> measured, model;
+  double standard_error = 0, coherence = 1;
+};
+// The lines of a frequency_response_error metric on the recording in run_dir: the input is the
+// reference topic's field, the output the topic's field at the same stamps (the latest at or
+// before each input stamp; of input rows sharing a stamp, the first), the sample period the
+// input's (uniform stamps required). Throws
+// RecordingError (topic or field missing, stamps not uniform) or std::invalid_argument (from
+// identification: too short a recording, a line off the period's bins).
+std::vector<FrequencyLine> measure_frequency_response(const MetricSpec& metric, const std::string& run_dir);
+// H(j 2π f) of the metric's model.
+std::complex<double> model_response(const MetricSpec& metric, double frequency_hz);
 
 // Every metric of `spec` on the recording in run_dir (each topic's CSV read once).
 std::vector<MetricValue> evaluate_metrics(const ExperimentSpec& spec, const std::string& run_dir);
