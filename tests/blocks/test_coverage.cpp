@@ -35,7 +35,7 @@ TEST(Coverage, EveryRegisteredBlockHasAHarnessTest) {
   const fs::path src = SERVOFLOW_SOURCE_DIR;
   const auto registered = names_in(src / "plugins", std::regex(R"re(SERVOFLOW_REGISTER_BLOCK\([^,]+,\s*"([a-z_]+\.[a-z_]+)")re"));
   const auto tested = names_in(src / "tests" / "blocks", std::regex(R"re((?:plugin|board)_block\("([a-z_]+\.[a-z_]+)"\))re"));
-  EXPECT_EQ(registered.size(), 57u) << "plugins/ registers another set of blocks: update this count";
+  EXPECT_EQ(registered.size(), 58u) << "plugins/ registers another set of blocks: update this count";
   for (const auto& name : registered) EXPECT_TRUE(tested.count(name)) << name << " has no test in tests/blocks";
 }
 

@@ -1,9 +1,14 @@
 // The sources family through the harness: every source against its closed form at the ticks'
 // times (sine, chirps by their exact phase integrals, Schroeder's flat-spectrum phases), the
 // seeded noise against std::mt19937_64 itself (whose sequence the C++ standard fixes), the
-// JointState field choice, and no allocation in step().
+// JointState field choice, and no allocation in step(); sources.playback on a hand-written CSV
+// recording (its zero-order hold at the recorded stamps, column choice, every input error).
+
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "block_test.hpp"
@@ -144,6 +149,81 @@ TEST(SourceGaussianNoise, SeededPerChannelWithItsMoments) {
   EXPECT_NEAR(sq / n, 0.04, 5 * 0.04 * std::sqrt(2.0 / n));
   EXPECT_NE(plugin_block("sources.gaussian_noise").configure_error("{stddev: -1}").find("key 'stddev'"),
             std::string::npos);
+}
+
+// A recording folder of hand-written CSVs, one per test process.
+std::filesystem::path playback_folder() {
+  const auto dir = std::filesystem::temp_directory_path() / ("servoflow_playback_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "mcap");
+  std::ofstream(dir / "rig.command.csv") << "t,seq,value.0,value.1\n0.001000000,1,1.5,-2\n0.002500000,2,0.25,4e-3\n"
+                                            "0.004000000,3,-7,1e300\n0.004000000,4,0,0\n";
+  std::ofstream(dir / "rig.state.csv") << "t,seq,position.0,velocity.0\n0.000000000,1,0.5,2\n0.003000000,2,0.75,-1\n";
+  std::ofstream(dir / "rig.bad.csv") << "t,seq,value.0\n0.000000000,1,1\n0.001000000,2,x1\n";
+  std::ofstream(dir / "mcap" / "run.mcap") << "";
+  return dir;
+}
+
+TEST(SourcePlayback, HoldsEachRecordedSampleFromItsStampOn) {
+  const auto dir = playback_folder();
+  auto h = plugin_block("sources.playback");
+  h.configure("{recording: " + dir.string() + ", topic: /rig/command, channels: 2, unit: V}");
+  h.activate();
+  EXPECT_EQ(h.output_spec("out").unit, "V");
+  // Ticks at 0..5 ms: 0 before the first stamp (1 ms), then the latest row at or before t (of
+  // the two rows at 4 ms, the first: the second stands for a stopping driver's safe state).
+  const double expect0[] = {0, 1.5, 1.5, 0.25, -7, -7}, expect1[] = {0, -2, -2, 4e-3, 1e300, 1e300};
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_TRUE(h.step().is_ok());
+    ASSERT_EQ(h.allocations(), 0);
+    EXPECT_EQ(out(h, 0), expect0[k]) << k;
+    EXPECT_EQ(out(h, 1), expect1[k]) << k;
+  }
+  // activate() rewinds; columns pick and order the channels.
+  EXPECT_NE(plugin_block("sources.playback").configure_error("{recording: " + dir.string() + ", topic: /rig/command, columns: \"value.1, value.0\"}")
+                .find("2 columns for 1 channels"),
+            std::string::npos);
+  auto c = plugin_block("sources.playback");
+  c.configure("{recording: " + dir.string() + ", topic: /rig/command, channels: 2, columns: \"value.1, value.0\"}");
+  c.activate();
+  c.step(0.003, kDt);
+  EXPECT_EQ(c.output<ActuatorCommand>("out").value[0], 4e-3);
+  EXPECT_EQ(c.output<ActuatorCommand>("out").value[1], 0.25);
+  c.activate();
+  c.step(0.0015, kDt);
+  EXPECT_EQ(c.output<ActuatorCommand>("out").value[0], -2.0);
+}
+
+TEST(SourcePlayback, AJointStateTakesTheFieldsTheRecordingHas) {
+  const auto dir = playback_folder();
+  auto h = plugin_block("sources.playback");
+  h.configure("{recording: " + dir.string() + ", topic: /rig/state, message: joint_state, unit: rad}");
+  h.activate();
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_TRUE(h.step().is_ok());
+    const JointState& s = h.output<JointState>("out");
+    EXPECT_EQ(s.position[0], k < 3 ? 0.5 : 0.75) << k;
+    EXPECT_EQ(s.velocity[0], k < 3 ? 2.0 : -1.0) << k;
+    EXPECT_EQ(s.acceleration[0], 0.0);
+    EXPECT_EQ(s.effort[0], 0.0);
+  }
+}
+
+TEST(SourcePlayback, MissingFolderTopicFieldOrBadCellsAreNamed) {
+  const auto dir = playback_folder();
+  const std::string rec = "{recording: " + dir.string();
+  auto error = [](const std::string& yaml) { return plugin_block("sources.playback").configure_error(yaml); };
+  EXPECT_NE(error("{recording: /nonexistent/rec, topic: /a}").find("'/nonexistent/rec': no such folder"), std::string::npos);
+  const std::string topic = error(rec + ", topic: /rig/comand}");
+  EXPECT_NE(topic.find("topic /rig/comand was not recorded (no rig.comand.csv)"), std::string::npos) << topic;
+  EXPECT_NE(topic.find("recorded: /rig/bad, /rig/command, /rig/state"), std::string::npos) << topic;
+  const std::string field = error(rec + ", topic: /rig/state}");
+  EXPECT_NE(field.find("has no field 'value.0'; the topic has: position.0, velocity.0"), std::string::npos) << field;
+  EXPECT_NE(error(rec + ", topic: /rig/command, message: joint_state}").find("no field position.0, velocity.0"),
+            std::string::npos);
+  EXPECT_NE(error(rec + ", topic: /rig/bad}").find("rig.bad.csv:3: column value.0 is not a number: 'x1'"), std::string::npos);
+  EXPECT_NE(error("{recording: " + (dir / "mcap").string() + ", topic: /a}").find("reads CSV recordings"), std::string::npos);
+  EXPECT_NE(error("{topic: /a}").find("recording"), std::string::npos);
 }
 
 }  // namespace

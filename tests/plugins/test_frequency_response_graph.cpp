@@ -1,4 +1,5 @@
-// The DC motor's frequency response measured by a graph and an experiment metric:
+// The DC motor's frequency response measured by a graph and an experiment metric, and the
+// sources.playback block replaying a recording:
 //   - graphs/examples/motor_bode.yaml drives plant.dc_motor open loop with a Schroeder multi-sine
 //     through driver.sim; graphs/examples/motor_bode_experiment.yaml's frequency_response_error
 //     metric estimates ω/V at the 16 lines (components/identification). Each line is checked
@@ -6,7 +7,9 @@
 //     ZOH discretisation by the matrix exponential (components/systems), which is what a voltage
 //     held over 1 ms ticks gives exactly, and the analytic H(s) = 4000/(s² + 110 s + 5000) sampled
 //     behind the hold by Poisson's sum over its aliases. Both leave the plant's RK4 error only;
-//     the metric's error against H(jω) e^(−jωT/2) is then the hold's, predicted by the same sum.
+//     the metric's error against H(jω) e^(−jωT/2) is then the hold's, predicted by the same sum;
+//   - graphs/examples/motor_playback.yaml replays the recorded voltage into the same plant: its
+//     state repeats the original run's at every 10 kHz sample.
 
 #include <gtest/gtest.h>
 
@@ -115,6 +118,34 @@ TEST(FrequencyResponseGraph, MeasuredMotorResponseMatchesItsTransferFunction) {
   EXPECT_EQ(v[1].samples, 11u);
   EXPECT_LT(v[2].value, 24.0);  // the driver never saturates: the motor stays linear
   std::printf("peak voltage %.4f V\n", v[2].value);
+}
+
+TEST(FrequencyResponseGraph, PlaybackOfTheRecordedVoltageRepeatsThePlantState) {
+  const fs::path original = run("motor_bode", "playback_original", 156, {"clock.duration=3s"});
+  const fs::path replay = run("motor_playback", "playback_replay", 156,
+                              {"clock.duration=3s", "playback.recording=" + original.string()});
+  const auto a = read_graph_csv(original / "motor.plant_state.csv");
+  const auto b = read_graph_csv(replay / "motor.plant_state.csv");
+  const auto va = read_graph_csv(original / "motor.voltage.csv");
+  const auto vb = read_graph_csv(replay / "motor.voltage.csv");
+  // The original's last row repeats 3 s with the driver's safe state (0 V), which playback skips.
+  ASSERT_EQ(va.t.size(), 3002u);
+  ASSERT_EQ(va.t_text[3000], va.t_text[3001]);
+  ASSERT_EQ(vb.t.size(), 3001u);
+  ASSERT_EQ(a.t_text, b.t_text);
+  ASSERT_EQ(a.t.size(), 30001u);
+  double worst_v = 0, worst = 0;
+  for (std::size_t i = 0; i < vb.t.size(); ++i) {
+    ASSERT_EQ(va.t_text[i], vb.t_text[i]);
+    worst_v = std::max(worst_v, std::abs(va.v("value.0", i) - vb.v("value.0", i)));
+  }
+  for (const char* f : {"position.0", "velocity.0", "acceleration.0", "effort.0"})
+    for (std::size_t i = 0; i < a.t.size(); ++i) worst = std::max(worst, std::abs(a.v(f, i) - b.v(f, i)));
+  std::printf("playback: voltage %.3e V, plant state %.3e\n", worst_v, worst);
+  EXPECT_EQ(worst_v, 0.0);  // the CSV's shortest round-trip text reads back exactly
+  EXPECT_LE(worst, 1e-12);
+  // The state moved (the comparison is not of two zeros).
+  EXPECT_GT(*std::max_element(a.at("velocity.0").begin(), a.at("velocity.0").end()), 0.1);
 }
 
 }  // namespace
