@@ -22,8 +22,8 @@
 #include <string>
 
 #include "graph_csv.hpp"
+#include "graph_run.hpp"
 #include "servoflow/experiment.hpp"
-#include "servoflow/runner.hpp"
 #include "systems/transfer_function.hpp"
 
 namespace fs = std::filesystem;
@@ -35,18 +35,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kT = 1e-3;
 
 fs::path run(const std::string& graph, const std::string& out, int domain, const std::vector<std::string>& sets) {
-  const fs::path dir = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / out;
-  fs::remove_all(dir);
-  servoflow::RunOptions o;
-  o.graph_file = SERVOFLOW_SOURCE_DIR "/graphs/examples/" + graph + ".yaml";
-  o.domain = domain;
-  o.progress = false;
-  o.record_dir = dir.string();
-  o.record_topics = {"/motor/voltage", "/motor/plant_state"};
-  o.sets = sets;
-  const servoflow::RunReport report = servoflow::run_graph(o);
-  EXPECT_EQ(report.exit_code, servoflow::kExitOk) << report.message;
-  return dir;
+  return servoflow::test::run_example(graph, out, domain, {"/motor/voltage", "/motor/plant_state"}, sets);
 }
 
 // C (zI − A)⁻¹ B of the motor's speed discretised by ZOH at T, at z = e^{j 2π f T}.

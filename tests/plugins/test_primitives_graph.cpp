@@ -26,6 +26,7 @@
 #include "estimation/kalman_filter.hpp"
 #include "filters/digital_filter.hpp"
 #include "graph_csv.hpp"
+#include "graph_run.hpp"
 #include "servoflow/runner.hpp"
 
 namespace fs = std::filesystem;
@@ -36,17 +37,7 @@ using servoflow::test::GraphCsv;
 using servoflow::test::read_graph_csv;
 
 fs::path run(const std::string& graph, int domain, const std::vector<std::string>& topics) {
-  const fs::path dir = fs::path(SERVOFLOW_TEST_OUTPUT_DIR) / graph;
-  fs::remove_all(dir);
-  servoflow::RunOptions o;
-  o.graph_file = SERVOFLOW_SOURCE_DIR "/graphs/examples/" + graph + ".yaml";
-  o.domain = domain;
-  o.progress = false;
-  o.record_dir = dir.string();
-  o.record_topics = topics;
-  const servoflow::RunReport report = servoflow::run_graph(o);
-  EXPECT_EQ(report.exit_code, servoflow::kExitOk) << report.message;
-  return dir;
+  return servoflow::test::run_example(graph, graph, domain, topics);
 }
 
 // Row of `truth` (any rate) at each stamp of `at`, joined on the exact stamp text.
