@@ -19,3 +19,6 @@ gtest_discover_tests(test_tools PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
 # fails when a verb or option changed and the page was not regenerated.
 add_test(NAME CliDocs.MatchHelpAll COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoflow>)
 set_tests_properties(CliDocs.MatchHelpAll PROPERTIES LABELS tools)
+# docs/blocks.md, the blocks reference, is generated from the registry the same way.
+add_test(NAME BlocksDocs.MatchRegistry COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blocks_docs.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoflow>)
+set_tests_properties(BlocksDocs.MatchRegistry PROPERTIES LABELS tools)

@@ -115,6 +115,8 @@ int main(int argc, char** argv) {
   std::string plugin_name;
   auto* plugins_cmd = app.add_subcommand("plugins", "list plugins and their blocks; with NAME, its ports and parameters");
   plugins_cmd->add_option("name", plugin_name, "a block name (control.pid) or a library name (control)");
+  bool plugins_markdown = false;
+  plugins_cmd->add_flag("--markdown", plugins_markdown, "every block's ports and parameters as Markdown (docs/blocks.md)");
 
   servoflow::GraphOptions dot;
   std::string dot_out;
@@ -384,7 +386,13 @@ int main(int argc, char** argv) {
     print_report(r, realtime);
     return r.exit_code;
   }
-  if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
+  if (*plugins_cmd) {
+    if (plugins_markdown && !plugin_name.empty()) {
+      std::fprintf(stderr, "plugins: --markdown prints every block; give no NAME\n");
+      return servoflow::kExitUsage;
+    }
+    return plugins_markdown ? servoflow::print_plugins_markdown() : servoflow::print_plugins(plugin_name);
+  }
   if (*version_cmd) return servoflow::print_version();
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   if (*exp_cmd) return servoflow::run_experiment(exp);

@@ -122,6 +122,7 @@ struct GraphInfo {
 GraphInfo describe_graph(const GraphOptions& options);
 int check_graph(const GraphOptions& options);             // prints diagnostics; exit code
 int print_plugins(const std::string& name);               // "" = all
+int print_plugins_markdown();                             // docs/blocks.md: every block, every port and parameter
 
 // This runtime's versions and the files it uses: beside the installed library (PREFIX/lib,
 // PREFIX/share/servoflow) or, run from the build tree, the build's folders and the sources.
