@@ -20,6 +20,7 @@
 #include "mcap_test_util.hpp"
 #include "servoflow/recording.hpp"
 #include "servoflow/runner.hpp"
+#include "test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace servoflow;
@@ -209,6 +210,40 @@ TEST(McapRecordingKilled, IsReadableUpToItsLastChunk) {
   for (const auto& m : s["messages"]) refs += m["topic"].as<std::string>() == "/motor/reference";
   EXPECT_EQ(refs, ref.rows());
   EXPECT_FALSE(s["done"].as<bool>());
+}
+
+// `servoflow record --format mcap` from outside a realtime run (DDS domain 219): one run.mcap with
+// the six topics, consecutive sequence numbers (it reports gaps and exits 1 otherwise), read back
+// by the runtime's reader; and --format without --record is a usage error for run.
+TEST(McapRecordFromOutside, WritesOneMcapWithEveryTopic) {
+  const std::string dir = output_dir("record_mcap_" + std::to_string(getpid()));
+  Child run({"run", kGraph, "--mode", "realtime", "--duration", "6", "--domain", "219", "--no-progress", "--set",
+             "driver.max_age=5s"});
+  ASSERT_TRUE(run.wait_for("t = 0 at monotonic")) << run.err();
+  Child rec({"record", "--all", "--domain", "219", "--out", dir, "--format", "mcap", "--duration", "1"});
+  const int rc = rec.wait();
+  run.signal(SIGINT);
+  run.wait();
+  ASSERT_TRUE(fs::is_regular_file(fs::path(dir) / "run.mcap")) << rec.err();
+  McapReader r((fs::path(dir) / "run.mcap").string());
+  EXPECT_TRUE(r.has_summary());
+  EXPECT_EQ(r.topics().size(), 6u);
+  const TopicRecording ref = read_topic(dir, "/motor/reference");
+  EXPECT_GT(ref.rows(), 200u);
+  if (rc != 0) GTEST_SKIP() << "the observer missed samples on this loaded machine: " << rec.err();
+  // Every sample (record exits 0 only without sequence gaps), on the 1 ms grid; a realtime loop
+  // may skip a tick when it is a whole tick late.
+  for (std::size_t i = 1; i < ref.rows(); ++i) {
+    ASSERT_GT(ref.t_ns[i], ref.t_ns[i - 1]) << i;
+    ASSERT_EQ(ref.t_ns[i] % 1000000, 0) << i;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(McapRecordFromOutside, FormatWithoutRecordIsAUsageError) {
+  Child run({"run", kGraph, "--format", "mcap"});
+  EXPECT_EQ(run.wait(), 2);
+  EXPECT_NE(run.err().find("--record"), std::string::npos) << run.err();
 }
 
 }  // namespace

@@ -87,8 +87,10 @@ int main(int argc, char** argv) {
   add_graph_options(run_cmd, run);
   run_cmd->add_option("--process,-p", run.process, "run only this process's nodes (see the graph's processes map)");
   run_cmd->add_option("--record,-r", run.record_dir, "write the recording (see --format) and run.yaml into this folder");
+  auto* run_record = run_cmd->get_option("--record");
   run_cmd->add_option("--format", run.record_format, "recording format: csv (one file per topic) | mcap (run.mcap)")
-      ->check(CLI::IsMember({"csv", "mcap"}));
+      ->check(CLI::IsMember({"csv", "mcap"}))
+      ->needs(run_record);
   run_cmd->add_option("--record-topic", run.record_topics, "record only these topics (repeatable)");
   run_cmd->add_option("--mode", run.mode, "override clock.mode")->check(CLI::IsMember({"lockstep", "realtime"}));
   run_cmd->add_option("--duration", run.duration_s, "override clock.duration, seconds")->check(positive("seconds"));
