@@ -441,6 +441,7 @@ std::vector<TopicRecording> McapReader::read_topics(const std::vector<std::strin
       }
       field_values(d.type, *d.slot, d.row);
       r.t_ns.push_back(d.slot->stamp_ns);
+      r.seq.push_back(d.slot->seq);
       for (std::size_t k = 0; k < d.row.size(); ++k) r.values[k].push_back(d.row[k]);
     }
   });

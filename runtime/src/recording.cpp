@@ -122,6 +122,13 @@ TopicRecording TopicRecording::read(const std::string& csv_file, const std::stri
         if (!parse_stamp(p, c, ns))
           throw RecordingError(csv_file + ":" + std::to_string(line_no) + ": t is not a number: '" + std::string(p, c) + "'");
         r.t_ns.push_back(ns);
+      } else if (col == 1 && first == 2) {
+        std::uint64_t n = 0;
+        auto res = std::from_chars(p, c, n);
+        if (res.ec != std::errc() || res.ptr != c)
+          throw RecordingError(csv_file + ":" + std::to_string(line_no) + ": seq is not a whole number: '" +
+                               std::string(p, c) + "'");
+        r.seq.push_back(n);
       } else if (col >= first) {
         if (col - first >= r.fields.size()) break;
         double v = 0;

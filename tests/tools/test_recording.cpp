@@ -37,6 +37,7 @@ TEST(Recording, ReadsTheRecorderFormatWithExactStamps) {
   EXPECT_EQ(r.t_ns[0], 0);
   EXPECT_EQ(r.t_ns[1], 100000);
   EXPECT_EQ(r.t_ns[2], 12345678901);
+  EXPECT_EQ(r.seq, (std::vector<std::uint64_t>{0, 1, 2}));
   ASSERT_EQ(r.fields, (std::vector<std::string>{"position.0", "velocity.0"}));
   EXPECT_EQ(r.column("position.0")[0], 1.5);
   EXPECT_TRUE(std::isnan(r.column("position.0")[1]));
@@ -49,6 +50,7 @@ TEST(Recording, OtherTimeSpellingsAreRoundedToNanoseconds) {
   TopicRecording r = TopicRecording::read(f.string());
   EXPECT_EQ(r.t_ns, (std::vector<std::int64_t>{1000000, 2}));
   EXPECT_EQ(r.fields, std::vector<std::string>{"value.0"});  // no seq column: every column after t
+  EXPECT_TRUE(r.seq.empty());
 }
 
 TEST(Recording, MalformedFilesNameTheLine) {

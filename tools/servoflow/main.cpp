@@ -11,6 +11,7 @@
 
 #include "board_emu.hpp"
 #include "cli_checks.hpp"
+#include "compare_command.hpp"
 #include "experiment_runner.hpp"
 #include "fit_command.hpp"
 #include "jog_command.hpp"
@@ -217,6 +218,9 @@ int main(int argc, char** argv) {
   servoflow::tools::FitOptions fit;
   auto* fit_cmd = servoflow::tools::add_fit_command(app, fit);
 
+  servoflow::tools::CompareCommandOptions compare;
+  auto* compare_cmd = servoflow::tools::add_compare_command(app, compare);
+
   servoflow::TuneOptions tune;
   auto* tune_cmd = app.add_subcommand(
       "tune",
@@ -359,5 +363,6 @@ int main(int argc, char** argv) {
   if (*tune_cmd) return servoflow::tune_loop(tune);
   if (*plot_cmd) return servoflow::plot::plot_recordings(plot);
   if (*fit_cmd) return servoflow::tools::run_fit(fit);
+  if (*compare_cmd) return servoflow::tools::run_compare(compare);
   return servoflow::kExitUsage;
 }

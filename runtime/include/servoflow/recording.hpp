@@ -24,6 +24,7 @@ struct TopicRecording {
   std::string topic;                     // "/two_link/voltage" (as asked for, or from the file name)
   std::string file;                      // path of the CSV
   std::vector<std::int64_t> t_ns;        // column t, exact
+  std::vector<std::uint64_t> seq;        // column seq (the writer's sample counter); empty if absent
   std::vector<std::string> fields;       // every column after t and seq: position.0, value.1, ...
   std::vector<std::vector<double>> values;  // values[field index][row]
 
