@@ -28,6 +28,7 @@
 #include "graph_builder.hpp"
 #include "node_logger.hpp"
 #include "recorder.hpp"
+#include "replay_feed.hpp"
 #include "servoflow/runner.hpp"
 #include "supervisor.hpp"
 #include "transport.hpp"
@@ -230,6 +231,7 @@ struct LocalNode {
   std::vector<OutputBinding> outputs;
   StepContext ctx;
   bool activated = false;
+  bool replayed = false;           // servoflow replay: not stepped, its outputs come from the recording
   // Realtime supervision of a driver (docs/safety.md).
   bool holding = false;            // on_stale: hold_safe, in its safe state until its inputs are fresh
   std::int64_t hold_since_ns = 0;  // run time when it went safe
@@ -246,7 +248,7 @@ struct GroupAccumulator {
 
 class Executor {
  public:
-  Executor(BuiltGraph& g, const RunOptions& opt) : g_(g), opt_(opt) {}
+  Executor(BuiltGraph& g, const RunOptions& opt, ReplayFeed* feed) : g_(g), opt_(opt), feed_(feed) {}
 
   RunReport run();
 
@@ -256,6 +258,8 @@ class Executor {
   void bind_guards(std::map<std::string, LocalTopic*>& by_name);
   bool fetch(InputBinding& in, const LocalNode& reader, std::int64_t t, bool strict, std::string& error);
   void publish(LocalNode& n, std::int64_t t);
+  void send(LocalTopic& topic);
+  void feed_recorded(LocalNode& n, std::int64_t t, bool final_stop);
   void safe_stop(std::int64_t t);
   void go_safe(LocalNode& n, std::int64_t t);
   bool stale_input(LocalNode& n, std::int64_t t, std::int64_t now, std::string& why, bool& writer_completed);
@@ -272,6 +276,8 @@ class Executor {
 
   BuiltGraph& g_;
   const RunOptions& opt_;
+  ReplayFeed* feed_ = nullptr;
+  std::int64_t final_t_ = 0;  // the last instant of the run
   bool lockstep_ = true;
   bool multi_process_ = false;
   std::int64_t duration_ns_ = 0;
@@ -374,6 +380,7 @@ void Executor::bind() {
     }
     ln.group = group_of_period[ln.period_ns];
     ln.ctx.dt = ln.period_ns * 1e-9;
+    ln.replayed = feed_ && feed_->replaced(idx);
     ln.ctx.log = bn.logger.get();
     for (auto& in : bn.inputs) {
       InputBinding b;
@@ -442,7 +449,7 @@ void Executor::bind_guards(std::map<std::string, LocalTopic*>& by_name) {
   };
   for (auto& n : order_) {
     const GuardsSpec& gs = n.node->spec->guards;
-    if (n.node->role != Role::driver || !gs.any() || n.outputs.empty()) continue;
+    if (n.node->role != Role::driver || !gs.any() || n.outputs.empty() || n.replayed) continue;
     const int channels = n.node->outputs.front().spec.size;
     n.guard.guards = std::make_unique<DriverGuards>(gs, n.node->spec->name, channels, n.period_ns);
     if (gs.stall.on) n.guard.stall_measured = topic(gs.stall.measured);
@@ -558,16 +565,36 @@ bool Executor::fetch(InputBinding& in, const LocalNode& reader, std::int64_t t, 
 
 void Executor::publish(LocalNode& n, std::int64_t t) {
   for (auto& out : n.outputs) {
-    LocalTopic* topic = out.topic;
-    topic->slot->seq += 1;
-    topic->slot->stamp_ns = t;
-    if (topic->observer_ring >= 0) observer_feed_.push(topic->observer_ring, *topic->slot);
-    else if (topic->writer) topic->writer->write(*topic->slot);
-    if (topic->record_stream >= 0) recorder_->append(topic->record_stream, *topic->slot);
+    out.topic->slot->seq += 1;
+    out.topic->slot->stamp_ns = t;
+    send(*out.topic);
+  }
+}
+
+void Executor::send(LocalTopic& topic) {
+  if (topic.observer_ring >= 0) observer_feed_.push(topic.observer_ring, *topic.slot);
+  else if (topic.writer) topic.writer->write(*topic.slot);
+  if (topic.record_stream >= 0) recorder_->append(topic.record_stream, *topic.slot);
+}
+
+// A replaced node's recorded samples at instant t, at any instant (a realtime run's drivers also
+// publish between their ticks, going safe). At the run's last instant only the first one: the
+// others are the drivers' safe-state samples, published by safe_stop (final_stop) after it.
+void Executor::feed_recorded(LocalNode& n, std::int64_t t, bool final_stop) {
+  for (std::size_t k = 0; k < n.outputs.size(); ++k) {
+    ReplayFeed::Topic* fed = feed_->topic(n.index, k);
+    if (!fed) continue;
+    LocalTopic& topic = *n.outputs[k].topic;
+    while (ReplayFeed::next_at(*fed, t, *topic.slot)) {
+      send(topic);
+      if (t == final_t_ && !final_stop) break;
+    }
   }
 }
 
 void Executor::safe_stop(std::int64_t t) {
+  for (auto& n : order_)
+    if (n.replayed) feed_recorded(n, t, true);
   for (auto& n : order_) {
     if (n.node->role != Role::driver || !n.activated) continue;
     try {
@@ -756,7 +783,7 @@ bool Executor::run_guards(LocalNode& n, std::int64_t t, std::string& error) {
 bool Executor::run_instant(std::int64_t t, std::int64_t now, std::string& error, bool& stop_ok) {
   // Phase 1: blocks without direct feedthrough see what was published before this instant.
   for (auto& n : order_) {
-    if (!due(n, t) || n.node->feedthrough) continue;
+    if (!due(n, t) || n.node->feedthrough || n.replayed) continue;
     for (auto& in : n.inputs) {
       if (!in.topic) continue;
       if (!fetch(in, n, t, true, error)) return false;
@@ -765,6 +792,10 @@ bool Executor::run_instant(std::int64_t t, std::int64_t now, std::string& error,
   }
   // Phase 2: every due node in schedule order.
   for (auto& n : order_) {
+    if (n.replayed) {
+      feed_recorded(n, t, false);
+      continue;
+    }
     if (!due(n, t)) continue;
     if (n.node->feedthrough)
       for (auto& in : n.inputs)
@@ -857,6 +888,7 @@ RunReport Executor::run() {
   }
 
   for (auto& n : order_) {
+    if (n.replayed) continue;  // never activated: no hardware of a replaced driver is opened
     try {
       n.node->handle.block->activate();
       n.activated = true;
@@ -870,6 +902,7 @@ RunReport Executor::run() {
 
   const std::int64_t base = g_.base_period_ns;
   const std::int64_t instants = duration_ns_ / base;  // t = 0 .. duration inclusive
+  final_t_ = instants * base;
   for (auto& gacc : groups_)
     gacc.late_us.reserve(static_cast<std::size_t>(std::min<std::int64_t>(instants / (gacc.period_ns / base) + 2, 10'000'000)));
   const bool show_progress = opt_.progress && isatty(STDERR_FILENO) && lockstep_;
@@ -1050,6 +1083,23 @@ RunReport RunSession::run(const RunOptions& opt) {
     report.message = e.what();
     return report;
   }
+  std::unique_ptr<ReplayFeed> feed;
+  if (!opt.replay_recording.empty()) {
+    if (!opt.process.empty() || g.spec.clock.mode != ClockMode::lockstep) {
+      report.exit_code = kExitUsage;
+      report.message = "replay runs the whole graph in lockstep (no --process, no realtime)";
+      return report;
+    }
+    try {
+      std::vector<std::string> notes;
+      feed = ReplayFeed::load(g, opt, notes);
+      for (const auto& n : notes) spdlog::info("replay: {}", n);
+    } catch (const std::exception& e) {
+      report.exit_code = kExitError;
+      report.message = std::string("replay: ") + e.what();
+      return report;
+    }
+  }
   if (!opt.record_dir.empty()) {
     try {
       std::filesystem::create_directories(opt.record_dir);
@@ -1085,7 +1135,7 @@ RunReport RunSession::run(const RunOptions& opt) {
   // SCHED_FIFO and pinning are applied by the executor after the DDS participant exists, so that
   // only the executor thread gets them (see Executor::run).
   try {
-    Executor ex(g, opt);
+    Executor ex(g, opt, feed.get());
     report = ex.run();
   } catch (const std::exception& e) {
     report.exit_code = kExitError;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <type_traits>
 
 namespace servoflow {
 
@@ -42,6 +43,17 @@ void field_values(MessageType type, const SlotBase& slot, std::vector<double>& o
   visit_message_type(type, [&](auto tag) {
     using T = typename decltype(tag)::type;
     for_each_field(static_cast<const Slot<T>&>(slot).value, [&](const char*, const auto& v, FieldSize) { push_all(out, v); });
+  });
+}
+
+void set_field_values(MessageType type, SlotBase& slot, const std::vector<double>& values) {
+  visit_message_type(type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    std::size_t k = 0;
+    for_each_field(static_cast<Slot<T>&>(slot).value, [&](const char*, auto& v, FieldSize) {
+      using Scalar = typename std::decay_t<decltype(v)>::Scalar;
+      for (int i = 0; i < v.size() && k < values.size(); ++i) v[i] = static_cast<Scalar>(values[k++]);
+    });
   });
 }
 

@@ -21,6 +21,8 @@ namespace servoflow {
 // by the recorder, echo and record so every tool spells fields the same way.
 void field_names(MessageType type, int size, int aux_size, std::vector<std::string>& out);
 void field_values(MessageType type, const SlotBase& slot, std::vector<double>& out);  // reuses out's capacity
+// The inverse (servoflow replay): values in field_values' order into a slot already sized.
+void set_field_values(MessageType type, SlotBase& slot, const std::vector<double>& values);
 // Shortest text that reads back as exactly the same double.
 void append_number(std::string& out, double v);
 

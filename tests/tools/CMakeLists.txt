@@ -1,6 +1,6 @@
 # Tool tests: the recording reader and its time-stamp join, experiment files (good and bad),
 # `servoflow experiment` and `servoflow plot` run as child processes, and the two-link ablation
-# experiment end to end; the ICaSbot calibration and `servoflow fit`. One binary, test_tools, from every test_*.cpp here. DDS domains 100-119, 180-189 (calibration) and 225-226 (studies, the process executor).
+# experiment end to end; the ICaSbot calibration and `servoflow fit`; `servoflow compare` and `servoflow replay`. One binary, test_tools, from every test_*.cpp here. DDS domains 100-119, 133-135 (replay), 180-189 (calibration) and 225-226 (studies, the process executor).
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_tools ${sources})
 target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime)  # test_util.hpp

@@ -16,6 +16,7 @@
 #include "fit_command.hpp"
 #include "jog_command.hpp"
 #include "plot.hpp"
+#include "replay_command.hpp"
 #include "tune.hpp"
 #include "servoflow/monitor.hpp"
 #include "servoflow/network.hpp"
@@ -221,6 +222,9 @@ int main(int argc, char** argv) {
   servoflow::tools::CompareCommandOptions compare;
   auto* compare_cmd = servoflow::tools::add_compare_command(app, compare);
 
+  servoflow::tools::ReplayCommandOptions replay;
+  auto* replay_cmd = servoflow::tools::add_replay_command(app, replay);
+
   servoflow::TuneOptions tune;
   auto* tune_cmd = app.add_subcommand(
       "tune",
@@ -364,5 +368,10 @@ int main(int argc, char** argv) {
   if (*plot_cmd) return servoflow::plot::plot_recordings(plot);
   if (*fit_cmd) return servoflow::tools::run_fit(fit);
   if (*compare_cmd) return servoflow::tools::run_compare(compare);
+  if (*replay_cmd) {
+    std::string cl;
+    for (int i = 0; i < argc; ++i) cl += (i ? " " : "") + std::string(argv[i]);
+    return servoflow::tools::run_replay(replay, cl);
+  }
   return servoflow::kExitUsage;
 }

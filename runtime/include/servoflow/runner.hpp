@@ -43,6 +43,11 @@ struct RunOptions : GraphOptions {
   // `process`; the recording and the results are the same as with DDS.
   bool dds = true;
   std::string run_yaml_extra;           // top-level YAML keys appended to run.yaml as they are
+  // servoflow replay (docs/replay.md): these nodes are built but neither activated nor stepped;
+  // every topic they write is published from this recording (a CSV folder or an .mcap) at its
+  // recorded stamps, with its recorded seq. Lockstep, the whole graph in this process.
+  std::string replay_recording;
+  std::vector<std::string> replay_nodes;
 };
 
 // Per rate group, after a run.
