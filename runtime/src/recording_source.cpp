@@ -80,16 +80,18 @@ RecordingSource open_recording(const std::string& path) {
   r.file = mcap.string();
   McapReader reader(r.file);
   r.topics = reader.topics();
+  // Metadata is free text: `graph` may be the name or the resolved graph's YAML (its `graph:`
+  // key is the name), `run.yaml` the CSV recording's file. Unreadable YAML only means "unknown".
   for (const auto& m : reader.metadata())
     for (const auto& [k, v] : m.entries) {
-      if (k == "graph") r.graph = v;
       if (k == "graph_file") r.graph_file = v;
-      if (k == "run.yaml" && r.graph.empty()) {
-        try {
-          read_run_yaml(YAML::Load(v), r);
-        } catch (const YAML::Exception&) {
-          // metadata is free text: an unreadable entry only means the graph is not known
-        }
+      if (k != "graph" && k != "run.yaml") continue;
+      try {
+        const YAML::Node n = YAML::Load(v);
+        if (k == "run.yaml") read_run_yaml(n, r);
+        else if (n.IsScalar()) r.graph = n.as<std::string>();
+        else if (n.IsMap() && n["graph"] && n["graph"].IsScalar()) r.graph = n["graph"].as<std::string>();
+      } catch (const YAML::Exception&) {
       }
     }
   return r;
