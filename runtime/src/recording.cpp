@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -146,6 +147,17 @@ TopicRecording TopicRecording::read(const std::string& csv_file, const std::stri
                            std::to_string(header.size()));
   }
   return r;
+}
+
+std::string stamp_text(std::int64_t ns) {
+  char buf[48];
+  const std::int64_t a = ns < 0 ? -ns : ns;
+  std::snprintf(buf, sizeof buf, "%s%lld.%09lld", ns < 0 ? "-" : "", static_cast<long long>(a / 1000000000),
+                static_cast<long long>(a % 1000000000));
+  std::string s = buf;
+  while (s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return s;
 }
 
 std::string topic_file_name(const std::string& topic) {

@@ -12,18 +12,6 @@ namespace servoflow {
 
 namespace {
 
-// Exact: "1.300000001", "0.0001", "2" (a stamp off the clock by 1 ns must show it).
-std::string seconds(std::int64_t ns) {
-  char buf[48];
-  const std::int64_t a = ns < 0 ? -ns : ns;
-  std::snprintf(buf, sizeof buf, "%s%lld.%09lld", ns < 0 ? "-" : "", static_cast<long long>(a / 1000000000),
-                static_cast<long long>(a % 1000000000));
-  std::string s = buf;
-  while (s.back() == '0') s.pop_back();
-  if (s.back() == '.') s.pop_back();
-  return s;
-}
-
 std::string node_names(const BuiltGraph& g, const std::vector<int>& nodes) {
   std::vector<std::string> names;
   for (int n : nodes) names.push_back(g.nodes[static_cast<std::size_t>(n)].spec->name);
@@ -104,11 +92,11 @@ std::unique_ptr<ReplayFeed> ReplayFeed::load(BuiltGraph& g, const RunOptions& op
       for (std::size_t i = 0; i < t->rec.rows(); ++i) {
         const std::int64_t s = t->rec.t_ns[i];
         if (s < 0 || s % base != 0)
-          throw std::runtime_error(row_name(t->rec, i) + ": t = " + seconds(s) + " s is not an instant of graph '" +
-                                   g.spec.name + "' (every " + seconds(base) + " s from 0): recorded with another " +
+          throw std::runtime_error(row_name(t->rec, i) + ": t = " + stamp_text(s) + " s is not an instant of graph '" +
+                                   g.spec.name + "' (every " + stamp_text(base) + " s from 0): recorded with another " +
                                    "clock.period? replay with --set clock.period= the recorded one");
         if (i > 0 && s < t->rec.t_ns[i - 1])
-          throw std::runtime_error(row_name(t->rec, i) + ": t = " + seconds(s) + " s is earlier than the row before; a " +
+          throw std::runtime_error(row_name(t->rec, i) + ": t = " + stamp_text(s) + " s is earlier than the row before; a " +
                                    "recording is in time order");
       }
       t->row.resize(expected.size());
@@ -117,7 +105,7 @@ std::unique_ptr<ReplayFeed> ReplayFeed::load(BuiltGraph& g, const RunOptions& op
       } else {
         last = std::max(last, t->rec.t_ns.back());
         if (t->rec.t_ns.front() > 0)
-          notes.push_back(port.topic + " starts at t = " + seconds(t->rec.t_ns.front()) + " s: no data before");
+          notes.push_back(port.topic + " starts at t = " + stamp_text(t->rec.t_ns.front()) + " s: no data before");
       }
       wanted.push_back(port.topic);
       outs.push_back(static_cast<int>(feed->topics_.size()));
@@ -128,8 +116,8 @@ std::unique_ptr<ReplayFeed> ReplayFeed::load(BuiltGraph& g, const RunOptions& op
   notes.push_back("replaced: " + node_names(g, feed->nodes_) + "; fed from " + src.file + " (" + src.format +
                   "): " + join(wanted));
   if (last >= 0 && last < g.spec.clock.duration_ns) {
-    notes.push_back("the recording ends at t = " + seconds(last) + " s: the replay stops there (the graph's clock.duration is " +
-                    seconds(g.spec.clock.duration_ns) + " s)");
+    notes.push_back("the recording ends at t = " + stamp_text(last) + " s: the replay stops there (the graph's clock.duration is " +
+                    stamp_text(g.spec.clock.duration_ns) + " s)");
     g.spec.clock.duration_ns = last;
   }
   // Open loops: what the replaced nodes read from the nodes that now run.

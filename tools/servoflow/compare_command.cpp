@@ -17,12 +17,6 @@ namespace {
 
 constexpr std::size_t kMaxPlotted = 12;  // lines in --plot: more are unreadable
 
-std::string seconds(std::int64_t ns) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(ns) * 1e-9);
-  return buf;
-}
-
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -42,8 +36,8 @@ void print_topic(const TopicDiff& d, bool quiet) {
   }
   if (quiet && !d.failed()) return;
   std::printf("%s: %zu samples paired (A %zu, B %zu)", d.topic.c_str(), d.paired, d.rows_a, d.rows_b);
-  if (d.missing_in_b) std::printf("; %zu of A missing in B from t = %s s", d.missing_in_b, seconds(*d.first_missing_in_b_ns).c_str());
-  if (d.missing_in_a) std::printf("; %zu of B missing in A from t = %s s", d.missing_in_a, seconds(*d.first_missing_in_a_ns).c_str());
+  if (d.missing_in_b) std::printf("; %zu of A missing in B from t = %s s", d.missing_in_b, stamp_text(*d.first_missing_in_b_ns).c_str());
+  if (d.missing_in_a) std::printf("; %zu of B missing in A from t = %s s", d.missing_in_a, stamp_text(*d.first_missing_in_a_ns).c_str());
   std::printf("\n");
   auto list = [](const char* what, const std::vector<std::string>& v) {
     if (v.empty()) return;
@@ -58,8 +52,8 @@ void print_topic(const TopicDiff& d, bool quiet) {
   for (const auto& f : d.fields) {
     if (quiet && f.beyond == 0) continue;
     std::printf("  %-18s %13s %13s %13s %15s %8zu %15s\n", f.field.c_str(), number(f.max_abs).c_str(),
-                f.max_abs > 0 ? seconds(f.max_at_ns).c_str() : "-", number(f.rms).c_str(), tolerance_text(f).c_str(),
-                f.beyond, f.first_beyond_ns ? seconds(*f.first_beyond_ns).c_str() : "-");
+                f.max_abs > 0 ? stamp_text(f.max_at_ns).c_str() : "-", number(f.rms).c_str(), tolerance_text(f).c_str(),
+                f.beyond, f.first_beyond_ns ? stamp_text(*f.first_beyond_ns).c_str() : "-");
   }
 }
 
@@ -83,7 +77,7 @@ std::string first_divergence(const Comparison& c) {
       break;
     }
   if (what.empty()) what = "a missing sample";
-  return topic->topic + " " + what + " at t = " + seconds(at) + " s";
+  return topic->topic + " " + what + " at t = " + stamp_text(at) + " s";
 }
 
 void plot_differences(const Comparison& c, const CompareCommandOptions& o) {

@@ -37,6 +37,9 @@ struct TopicRecording {
   static TopicRecording read(const std::string& csv_file, const std::string& topic = "");
 };
 
+// A stamp as exact decimal seconds, trailing zeros dropped: "1.300000001", "0.0001", "2".
+std::string stamp_text(std::int64_t t_ns);
+
 // "/motor/voltage" -> "motor.voltage.csv" (the recorder's naming).
 std::string topic_file_name(const std::string& topic);
 // "motor.voltage.csv" -> "/motor/voltage" (a guess when a topic name itself contains dots).
