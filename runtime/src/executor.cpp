@@ -1062,6 +1062,7 @@ RunReport RunSession::run(const RunOptions& opt) {
   }
   try {
     GraphSpec spec = load_for_run(opt);
+    if (!opt.replay_recording.empty() && spec.clock.mode == ClockMode::realtime) spec.configured_realtime = opt.replay_nodes;
     if (!opt.mode.empty()) spec.clock.mode = opt.mode == "realtime" ? ClockMode::realtime : ClockMode::lockstep;
     if (opt.duration_s >= 0) spec.clock.duration_ns = static_cast<std::int64_t>(std::llround(opt.duration_s * 1e9));
     if (!opt.process.empty()) {

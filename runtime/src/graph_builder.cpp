@@ -200,7 +200,9 @@ BuiltGraph build_graph(GraphSpec spec, PluginRegistry& registry) {
       bn.failed = true;
       continue;
     }
-    CollectingContext ctx(ns.name, *bn.logger, ns.period_ns * 1e-9, g.spec.clock.mode == ClockMode::realtime, bn.inputs,
+    const bool realtime = g.spec.clock.mode == ClockMode::realtime ||
+                          std::count(g.spec.configured_realtime.begin(), g.spec.configured_realtime.end(), ns.name) > 0;
+    CollectingContext ctx(ns.name, *bn.logger, ns.period_ns * 1e-9, realtime, bn.inputs,
                           bn.outputs);
     try {
       block.configure(ctx);

@@ -115,6 +115,9 @@ struct GraphSpec {
   std::string security_dir;                    // security: {dir: ...}, resolved against the file
   Definitions definitions;
   YAML::Node resolved;          // the graph after variants and overrides, for run.yaml
+  // servoflow replay of a realtime graph in lockstep: these nodes (the replaced ones, never
+  // activated) are configured as in the realtime run, so a hardware block declares its ports.
+  std::vector<std::string> configured_realtime;
 
   const NodeSpec* find_node(const std::string& name) const;
   // Process that runs `node` ("" when the graph has no processes map).

@@ -1,7 +1,7 @@
 # Golden regressions (docs/replay.md#golden-regressions): each of the papers' main runs is rerun
 # and compared with its decimated reference in this folder by `servoflow compare` (golden.sh
-# check). DDS domains 157 (motor_pid and icasbot_eq19, never at once) and 158 (two_link_hybrid).
-foreach(spec "motor_pid;157" "two_link_hybrid;158" "icasbot_eq19;157")
+# check). DDS domain 157, one run at a time (each takes well under a second).
+foreach(spec "motor_pid;157" "two_link_hybrid;157" "icasbot_eq19;157")
   list(GET spec 0 name)
   list(GET spec 1 domain)
   add_test(NAME Golden.${name}

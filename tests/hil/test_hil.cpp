@@ -732,5 +732,46 @@ TEST(Hil, JogVerbInSimulation) {
   EXPECT_EQ(on, 200);
 }
 
+// servoflow replay of a realtime board recording (docs/replay.md): the board's driver and
+// estimator replaced by what they recorded, the PID computes exactly what it sent, row for row,
+// up to the first tick the realtime loop skipped (the replay, in lockstep, runs every tick).
+TEST(Hil, ReplayOfABoardRecordingReproducesTheControllerUpToASkippedTick) {
+  Emulator emu({"--motors", "1", "--counts-per-rev", "4096", "--seed", "3"});
+  ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
+  const fs::path rec = out_dir("replay_hw");
+  Process hw(hw_run(kMotorPid, emu.path, 158, rec.string(), 1.5, {"--set", "driver.feedback_timeout=2s"}));
+  const int rc = hw.wait_exit(30000);
+  emu.proc.signal(SIGTERM);
+  emu.proc.wait_exit(10000);
+  SKIP_IF_STALLED(hw);
+  ASSERT_EQ(rc, 0) << hw.err();
+
+  const fs::path out = out_dir("replay_hw_out");
+  fs::remove_all(out);
+  Process rp({kBin, "replay", rec.string(), kMotorPid, "--variant", "hw", "--replace", "driver", "--replace", "estimator",
+              "--record", out.string(), "--no-progress"});
+  ASSERT_EQ(rp.wait_exit(30000), 0) << rp.err();
+  EXPECT_NE(rp.err().find("open loop: driver read /motor/command (now from pid)"), std::string::npos) << rp.err();
+  auto lines = [](const fs::path& f) {
+    std::vector<std::string> v;
+    std::istringstream in(slurp(f));
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  auto stamp = [](const std::string& row) { return std::stod(row.substr(0, row.find(','))); };
+  const auto a = lines(rec / "motor.command.csv"), b = lines(out / "motor.command.csv");
+  ASSERT_GT(a.size(), 2u);
+  ASSERT_EQ(b.front(), a.front());
+  std::size_t k = 1;
+  for (; k < a.size() && k < b.size(); ++k) {
+    if (k > 1 && stamp(a[k]) - stamp(a[k - 1]) > 1.5e-3) break;  // the realtime loop skipped a tick here
+    ASSERT_EQ(b[k], a[k]) << "row " << k;
+  }
+  if (k == a.size()) {
+    EXPECT_EQ(b.size(), a.size());  // no tick skipped: the whole recording, nothing more
+  }
+  std::printf("replay: %zu of %zu recorded commands reproduced exactly before the first skipped tick\n", k - 1, a.size() - 1);
+}
+
 }  // namespace
 
