@@ -771,6 +771,29 @@ TEST(Hil, ReplayOfABoardRecordingReproducesTheControllerUpToASkippedTick) {
     EXPECT_EQ(b.size(), a.size());  // no tick skipped: the whole recording, nothing more
   }
   std::printf("replay: %zu of %zu recorded commands reproduced exactly before the first skipped tick\n", k - 1, a.size() - 1);
+
+  // A second estimator on the recorded encoder counts (estimator.encoder, as estimator.serial_board
+  // but with the tick's dt instead of the board's clock): the same positions at every sample.
+  const fs::path alt = out_dir("replay_hw_alt");
+  fs::remove_all(alt);
+  Process swap({kBin, "replay", rec.string(), kMotorPid, "--variant", "hw", "--replace", "driver", "--replace", "estimator",
+                "--overlay",
+                "{nodes: {estimator_alt: {plugin: estimator.encoder, params: {counts_per_rev: 4096, velocity_filter_hz: 200},"
+                " inputs: {sensors: /motor/sensors}, outputs: {estimate: /motor/estimate_alt}}},"
+                " processes: {rig: [driver, estimator, estimator_alt]}}",
+                "--record", alt.string(), "--no-progress"});
+  ASSERT_EQ(swap.wait_exit(30000), 0) << swap.err();
+  const auto recorded = read_csv(rec / "motor.estimate.csv"), swapped = read_csv(alt / "motor.estimate_alt.csv");
+  ASSERT_EQ(swapped.rows.size(), recorded.rows.size());
+  const int p = recorded.column("position.0");
+  ASSERT_EQ(swapped.column("position.0"), p);
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < recorded.rows.size(); ++i) {
+    ASSERT_EQ(swapped.rows[i][0], recorded.rows[i][0]) << "row " << i;  // stamps
+    EXPECT_EQ(swapped.rows[i][static_cast<std::size_t>(p)], recorded.rows[i][static_cast<std::size_t>(p)]) << "row " << i;
+    moved += recorded.rows[i][static_cast<std::size_t>(p)] != 0 ? 1 : 0;
+  }
+  EXPECT_GT(moved, recorded.rows.size() / 2);  // the motor moved: the positions compared are not all 0
 }
 
 }  // namespace

@@ -41,6 +41,11 @@ CLI::App* add_replay_command(CLI::App& app, ReplayCommandOptions& o) {
   c->add_option("graph", o.graph, "graph YAML file the recording was made with")->required()->check(CLI::ExistingFile);
   c->add_option("--replace,-R", o.replace, "a node whose outputs come from the recording (repeatable)")->allow_extra_args(false);
   c->add_option("--variant,-V", o.variants, "apply a named variant of the graph (repeatable, in order)")->allow_extra_args(false);
+  c->add_option("--overlay", o.overlays,
+                "a variant body as YAML, applied after --variant (repeatable): e.g. a second estimator, \"{nodes: {alt: "
+                "{plugin: estimator.encoder, inputs: {sensors: /motor/sensors}, outputs: {estimate: /motor/estimate_alt}}}}\" "
+                "(plus processes: when the graph has a processes map)")
+      ->allow_extra_args(false);
   c->add_option("--set,-s", o.sets, "override a parameter: node.param=value (repeatable; also clock.duration=...)")
       ->allow_extra_args(false);
   c->add_option("--record,-r", o.record_dir, "write one CSV per topic and run.yaml into this folder");
@@ -55,6 +60,7 @@ int run_replay(const ReplayCommandOptions& o, const std::string& command_line) {
   RunOptions r;
   r.graph_file = o.graph;
   r.variants = o.variants;
+  r.overlays = o.overlays;
   r.sets = o.sets;
   r.record_dir = o.record_dir;
   r.record_topics = o.record_topics;

@@ -15,7 +15,7 @@ namespace servoflow::tools {
 
 struct ReplayCommandOptions {
   std::string recording, graph;
-  std::vector<std::string> replace, variants, sets, record_topics;
+  std::vector<std::string> replace, variants, overlays, sets, record_topics;
   std::string record_dir;
   int domain = -1;
   bool progress = true;
