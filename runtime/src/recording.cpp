@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,13 @@ TopicRecording TopicRecording::read(const std::string& csv_file, const std::stri
         if (!parse_stamp(p, c, ns))
           throw RecordingError(csv_file + ":" + std::to_string(line_no) + ": t is not a number: '" + std::string(p, c) + "'");
         r.t_ns.push_back(ns);
+      } else if (col == 1 && first == 2) {
+        std::uint64_t n = 0;
+        auto res = std::from_chars(p, c, n);
+        if (res.ec != std::errc() || res.ptr != c)
+          throw RecordingError(csv_file + ":" + std::to_string(line_no) + ": seq is not a whole number: '" +
+                               std::string(p, c) + "'");
+        r.seq.push_back(n);
       } else if (col >= first) {
         if (col - first >= r.fields.size()) break;
         double v = 0;
@@ -141,6 +149,17 @@ TopicRecording TopicRecording::read(const std::string& csv_file, const std::stri
                            std::to_string(header.size()));
   }
   return r;
+}
+
+std::string stamp_text(std::int64_t ns) {
+  char buf[48];
+  const std::int64_t a = ns < 0 ? -ns : ns;
+  std::snprintf(buf, sizeof buf, "%s%lld.%09lld", ns < 0 ? "-" : "", static_cast<long long>(a / 1000000000),
+                static_cast<long long>(a % 1000000000));
+  std::string s = buf;
+  while (s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return s;
 }
 
 std::string topic_file_name(const std::string& topic) {
