@@ -159,7 +159,9 @@ std::map<long, std::string> rows_by_seq(const fs::path& csv) {
 TEST(Hosts, TopicsEchoAndRecordFromAThirdHost) {
   MAKE_HOSTS(hosts, "mon", 3, 3, true);
   fs::path d = temp_dir("monitor");
-  SplitRealtime g(hosts, d);
+  // The monitors are under test, not the loop: a 21 ms stall of the loaded machine would put the
+  // rig's driver in its safe state (20 ms bound) and end the run early.
+  SplitRealtime g(hosts, d, {}, {"--set", "driver.max_age=5s"});
   ASSERT_TRUE(g.ready) << g.rig.err() << g.ctl.err();
   {
     ChildOn topics(hosts, 2, {"topics", "--domain", "7", "--measure", "1"}, (d / "topics.txt").string());
