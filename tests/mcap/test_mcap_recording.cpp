@@ -152,6 +152,21 @@ TEST_F(McapRecording, FoxglovesReaderGetsEverySampleOfTheCsvRecording) {
   for (const auto& [topic, c] : csv) EXPECT_EQ(row[topic], c.rows()) << topic;
 }
 
+// The MCAP recording replays like the CSV one: the plant replaced by its recorded samples, the
+// rest of the graph run again, gives the CSV run's recording exactly.
+TEST_F(McapRecording, ReplaysThroughTheGraphAsTheRunItself) {
+  const std::string out = output_dir("replay_of_mcap_" + std::to_string(getpid()));
+  Child replay({"replay", mcap_, kGraph, "--replace", "plant", "--record", out});
+  ASSERT_EQ(replay.wait(), 0) << replay.err();
+  for (const auto& topic : recorded_topics(csv_)) {
+    SCOPED_TRACE(topic);
+    const TopicRecording a = read_topic(csv_, topic), b = read_topic(out, topic);
+    EXPECT_EQ(b.t_ns, a.t_ns);
+    EXPECT_EQ(b.values, a.values);
+  }
+  fs::remove_all(out);
+}
+
 // The CLI's readers take the folder as they take a CSV one (plot here; experiment metrics, fit and
 // tune go through the same read_topic).
 TEST_F(McapRecording, PlotReadsTheMcapFolder) {
