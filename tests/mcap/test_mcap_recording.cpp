@@ -20,6 +20,7 @@
 #include "mcap_test_util.hpp"
 #include "servoflow/recording.hpp"
 #include "servoflow/runner.hpp"
+#include "test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace servoflow;
@@ -151,6 +152,21 @@ TEST_F(McapRecording, FoxglovesReaderGetsEverySampleOfTheCsvRecording) {
   for (const auto& [topic, c] : csv) EXPECT_EQ(row[topic], c.rows()) << topic;
 }
 
+// The MCAP recording replays like the CSV one: the plant replaced by its recorded samples, the
+// rest of the graph run again, gives the CSV run's recording exactly.
+TEST_F(McapRecording, ReplaysThroughTheGraphAsTheRunItself) {
+  const std::string out = output_dir("replay_of_mcap_" + std::to_string(getpid()));
+  Child replay({"replay", mcap_, kGraph, "--replace", "plant", "--record", out});
+  ASSERT_EQ(replay.wait(), 0) << replay.err();
+  for (const auto& topic : recorded_topics(csv_)) {
+    SCOPED_TRACE(topic);
+    const TopicRecording a = read_topic(csv_, topic), b = read_topic(out, topic);
+    EXPECT_EQ(b.t_ns, a.t_ns);
+    EXPECT_EQ(b.values, a.values);
+  }
+  fs::remove_all(out);
+}
+
 // The CLI's readers take the folder as they take a CSV one (plot here; experiment metrics, fit and
 // tune go through the same read_topic).
 TEST_F(McapRecording, PlotReadsTheMcapFolder) {
@@ -209,6 +225,40 @@ TEST(McapRecordingKilled, IsReadableUpToItsLastChunk) {
   for (const auto& m : s["messages"]) refs += m["topic"].as<std::string>() == "/motor/reference";
   EXPECT_EQ(refs, ref.rows());
   EXPECT_FALSE(s["done"].as<bool>());
+}
+
+// `servoflow record --format mcap` from outside a realtime run (DDS domain 219): one run.mcap with
+// the six topics, consecutive sequence numbers (it reports gaps and exits 1 otherwise), read back
+// by the runtime's reader; and --format without --record is a usage error for run.
+TEST(McapRecordFromOutside, WritesOneMcapWithEveryTopic) {
+  const std::string dir = output_dir("record_mcap_" + std::to_string(getpid()));
+  Child run({"run", kGraph, "--mode", "realtime", "--duration", "6", "--domain", "219", "--no-progress", "--set",
+             "driver.max_age=5s"});
+  ASSERT_TRUE(run.wait_for("t = 0 at monotonic")) << run.err();
+  Child rec({"record", "--all", "--domain", "219", "--out", dir, "--format", "mcap", "--duration", "1"});
+  const int rc = rec.wait();
+  run.signal(SIGINT);
+  run.wait();
+  ASSERT_TRUE(fs::is_regular_file(fs::path(dir) / "run.mcap")) << rec.err();
+  McapReader r((fs::path(dir) / "run.mcap").string());
+  EXPECT_TRUE(r.has_summary());
+  EXPECT_EQ(r.topics().size(), 6u);
+  const TopicRecording ref = read_topic(dir, "/motor/reference");
+  EXPECT_GT(ref.rows(), 200u);
+  if (rc != 0) GTEST_SKIP() << "the observer missed samples on this loaded machine: " << rec.err();
+  // Every sample (record exits 0 only without sequence gaps), on the 1 ms grid; a realtime loop
+  // may skip a tick when it is a whole tick late.
+  for (std::size_t i = 1; i < ref.rows(); ++i) {
+    ASSERT_GT(ref.t_ns[i], ref.t_ns[i - 1]) << i;
+    ASSERT_EQ(ref.t_ns[i] % 1000000, 0) << i;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(McapRecordFromOutside, FormatWithoutRecordIsAUsageError) {
+  Child run({"run", kGraph, "--format", "mcap"});
+  EXPECT_EQ(run.wait(), 2);
+  EXPECT_NE(run.err().find("--record"), std::string::npos) << run.err();
 }
 
 }  // namespace

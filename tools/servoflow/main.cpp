@@ -11,10 +11,12 @@
 
 #include "board_emu.hpp"
 #include "cli_checks.hpp"
+#include "compare_command.hpp"
 #include "experiment_runner.hpp"
 #include "fit_command.hpp"
 #include "jog_command.hpp"
 #include "plot.hpp"
+#include "replay_command.hpp"
 #include "tune.hpp"
 #include "servoflow/monitor.hpp"
 #include "servoflow/network.hpp"
@@ -87,8 +89,10 @@ int main(int argc, char** argv) {
   add_graph_options(run_cmd, run);
   run_cmd->add_option("--process,-p", run.process, "run only this process's nodes (see the graph's processes map)");
   run_cmd->add_option("--record,-r", run.record_dir, "write the recording (see --format) and run.yaml into this folder");
+  auto* run_record = run_cmd->get_option("--record");
   run_cmd->add_option("--format", run.record_format, "recording format: csv (one file per topic) | mcap (run.mcap)")
-      ->check(CLI::IsMember({"csv", "mcap"}));
+      ->check(CLI::IsMember({"csv", "mcap"}))
+      ->needs(run_record);
   run_cmd->add_option("--record-topic", run.record_topics, "record only these topics (repeatable)");
   run_cmd->add_option("--mode", run.mode, "override clock.mode")->check(CLI::IsMember({"lockstep", "realtime"}));
   run_cmd->add_option("--duration", run.duration_s, "override clock.duration, seconds")->check(positive("seconds"));
@@ -115,6 +119,8 @@ int main(int argc, char** argv) {
   std::string plugin_name;
   auto* plugins_cmd = app.add_subcommand("plugins", "list plugins and their blocks; with NAME, its ports and parameters");
   plugins_cmd->add_option("name", plugin_name, "a block name (control.pid) or a library name (control)");
+  bool plugins_markdown = false;
+  plugins_cmd->add_flag("--markdown", plugins_markdown, "every block's ports and parameters as Markdown (docs/blocks.md)");
 
   servoflow::GraphOptions dot;
   std::string dot_out;
@@ -231,6 +237,12 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--to", plot.to, "end of the time window, s")->check(positive("seconds"));
   servoflow::tools::FitOptions fit;
   auto* fit_cmd = servoflow::tools::add_fit_command(app, fit);
+
+  servoflow::tools::CompareCommandOptions compare;
+  auto* compare_cmd = servoflow::tools::add_compare_command(app, compare);
+
+  servoflow::tools::ReplayCommandOptions replay;
+  auto* replay_cmd = servoflow::tools::add_replay_command(app, replay);
 
   servoflow::TuneOptions tune;
   auto* tune_cmd = app.add_subcommand(
@@ -384,12 +396,24 @@ int main(int argc, char** argv) {
     print_report(r, realtime);
     return r.exit_code;
   }
-  if (*plugins_cmd) return servoflow::print_plugins(plugin_name);
+  if (*plugins_cmd) {
+    if (plugins_markdown && !plugin_name.empty()) {
+      std::fprintf(stderr, "plugins: --markdown prints every block; give no NAME\n");
+      return servoflow::kExitUsage;
+    }
+    return plugins_markdown ? servoflow::print_plugins_markdown() : servoflow::print_plugins(plugin_name);
+  }
   if (*version_cmd) return servoflow::print_version();
   if (*graph_cmd) return servoflow::print_graph_dot(dot, dot_out);
   if (*exp_cmd) return servoflow::run_experiment(exp);
   if (*tune_cmd) return servoflow::tune_loop(tune);
   if (*plot_cmd) return servoflow::plot::plot_recordings(plot);
   if (*fit_cmd) return servoflow::tools::run_fit(fit);
+  if (*compare_cmd) return servoflow::tools::run_compare(compare);
+  if (*replay_cmd) {
+    std::string cl;
+    for (int i = 0; i < argc; ++i) cl += (i ? " " : "") + std::string(argv[i]);
+    return servoflow::tools::run_replay(replay, cl);
+  }
   return servoflow::kExitUsage;
 }

@@ -24,6 +24,7 @@ struct TopicRecording {
   std::string topic;                     // "/two_link/voltage" (as asked for, or from the file name)
   std::string file;                      // path of the CSV
   std::vector<std::int64_t> t_ns;        // column t, exact
+  std::vector<std::uint64_t> seq;        // column seq (the writer's sample counter); empty if absent
   std::vector<std::string> fields;       // every column after t and seq: position.0, value.1, ...
   std::vector<std::vector<double>> values;  // values[field index][row]
 
@@ -35,6 +36,9 @@ struct TopicRecording {
 
   static TopicRecording read(const std::string& csv_file, const std::string& topic = "");
 };
+
+// A stamp as exact decimal seconds, trailing zeros dropped: "1.300000001", "0.0001", "2".
+std::string stamp_text(std::int64_t t_ns);
 
 // "/motor/voltage" -> "motor.voltage.csv" (the recorder's naming).
 std::string topic_file_name(const std::string& topic);
