@@ -1,6 +1,7 @@
 #pragma once
 
 #include <motor/drum_motor.hpp>
+#include <motor/physical_drum_motor.hpp>
 
 #include <cmath>
 #include <stdexcept>
@@ -26,13 +27,15 @@ struct HangingLoad {
 
 // A drum motor lifting (beta > 0 winds) or lowering a hanging mass, the mass rigidly on the cable:
 //   (J + m r^2) beta_ddot = tau_m(u, beta_dot) - r m g,
-// which is DrumMotor::step with load torque r m g and load inertia m r^2. So its steady state is
-// exactly the Table 3 inverse at tau = r m g, and a start from rest breaks away at the Table 2
-// intercept, as for the robot's drums. step() never allocates or throws; the constructor throws
-// std::invalid_argument on a non-positive mass, radius or gravity (and DrumMotor's own checks).
-class HangingLoadDrum {
+// which is Motor::step with load torque r m g and load inertia m r^2. With DrumMotor its steady
+// state is exactly the Table 3 inverse at tau = r m g, and a start from rest breaks away at the
+// Table 2 intercept, as for the robot's drums; with PhysicalDrumMotor both are the identified
+// physics. step() never allocates or throws; the constructor throws std::invalid_argument on a
+// non-positive mass, radius or gravity (and the motor's own checks).
+template <class Motor, class MotorParams>
+class BasicHangingLoadDrum {
  public:
-  HangingLoadDrum(const DrumMotorParams& motor, const HangingLoad& load) : drum_(motor), load_(load) {
+  BasicHangingLoadDrum(const MotorParams& motor, const HangingLoad& load) : drum_(motor), load_(load) {
     if (!(load_.mass > 0.0) || !std::isfinite(load_.mass))
       throw std::invalid_argument("HangingLoadDrum: mass must be > 0 (kg), got " + std::to_string(load_.mass));
     if (!(load_.radius > 0.0) || !std::isfinite(load_.radius))
@@ -45,16 +48,19 @@ class HangingLoadDrum {
   // Duty held over dt (signed fraction, + winds: lifts the mass).
   void step(double duty, double dt) { drum_.step(duty, load_.torque(), dt, load_.inertia()); }
 
-  const DrumMotorState& state() const { return drum_.state(); }
-  const DrumMotor& drum() const { return drum_; }
+  const auto& state() const { return drum_.state(); }
+  const Motor& drum() const { return drum_; }
   const HangingLoad& load() const { return load_; }
   double tension() const { return load_.tension(drum_.state().acceleration); }
   // Height of the mass above its start, m: r beta.
   double lift() const { return load_.radius * drum_.state().angle; }
 
  private:
-  DrumMotor drum_;
+  Motor drum_;
   HangingLoad load_;
 };
+
+using HangingLoadDrum = BasicHangingLoadDrum<DrumMotor, DrumMotorParams>;
+using PhysicalHangingLoadDrum = BasicHangingLoadDrum<PhysicalDrumMotor, PhysicalDrumMotorParams>;
 
 }  // namespace servoflow::motor

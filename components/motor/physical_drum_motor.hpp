@@ -12,6 +12,10 @@
 
 namespace servoflow::motor {
 
+// Which drum motor a plant simulates: the inverse of Table 3 (DrumMotor) or the physical motor
+// identified from Tables 2 and 3 (PhysicalDrumMotor).
+enum class DrumMotorModel { table_inverse, physical };
+
 // Friction of the drum train for one direction of motion, drum side (N m, rad/s). Kinetic:
 //   F(w, tau_L) = coulomb + stribeck exp(-(w / stribeck_speed)^2) + viscous w + mu_k |tau_L|
 // (mu_k is PhysicalDrumMotorParams::load_friction, one per motor); static, at rest:
@@ -158,24 +162,61 @@ class PhysicalDrumMotor {
     const int n = std::max(1, static_cast<int>(std::ceil(dt / p_.max_substep - 1e-9)));
     const double h = dt / n;
     const double j = p_.inertia + std::max(load_inertia, 0.0);
-    const double v = voltage(duty);
-    const double decay = p_.inductance > 0.0 ? std::exp(-p_.resistance * h / p_.inductance) : 0.0;
     for (int k = 0; k < n; ++k) {
-      const double i_inf = (v - p_.emf_constant() * s_.speed) / p_.resistance;
-      s_.current = i_inf + (s_.current - i_inf) * decay;
-      const double t_g = gear_torque(s_.current, s_.speed);
+      update_current(duty, h);
       if (s_.stuck) {
-        const int dir = breakaway_at(t_g, load_torque);
+        const int dir = breakaway_now(load_torque);
         if (dir == 0) {
           s_.acceleration = 0.0;
           continue;
         }
-        s_.stuck = false;
-        s_.direction = dir;
+        release(dir);
       }
-      const double f = p_.friction(s_.direction).kinetic(std::abs(s_.speed), load_torque, p_.load_friction);
-      advance((t_g - load_torque - s_.direction * f) / j, h);
+      advance((drive_torque() - load_factor(load_torque) * load_torque) / j, h);
     }
+  }
+
+  // Building blocks for a coupled plant (plants::CableRobotPlant), which solves the load itself;
+  // step() is made of them. Per substep: update_current, then breakaway_now / release for a held
+  // drum, then advance with (drive_torque() - load_factor(tau_L) tau_L) / J.
+  // The current over h, exactly (exponential) with the drum speed frozen over h.
+  void update_current(double duty, double h) {
+    const double i_inf = (voltage(duty) - p_.emf_constant() * s_.speed) / p_.resistance;
+    const double decay = p_.inductance > 0.0 ? std::exp(-p_.resistance * h / p_.inductance) : 0.0;
+    s_.current = i_inf + (s_.current - i_inf) * decay;
+  }
+  // Torque on the moving drum apart from the load's share: T_g - sgn(w) F(|w|, 0).
+  double drive_torque() const {
+    const double f = p_.friction(s_.direction).kinetic(std::abs(s_.speed), 0.0, p_.load_friction);
+    return gear_torque(s_.current, s_.speed) - s_.direction * f;
+  }
+  // The load enters the moving drum's balance as -load_factor tau_L: 1 + sgn(w) mu_k sgn(tau_L)
+  // (the load friction mu_k |tau_L| opposes the motion).
+  double load_factor(double load) const {
+    return 1.0 + s_.direction * p_.load_friction * (load > 0.0 ? 1.0 : (load < 0.0 ? -1.0 : 0.0));
+  }
+  // A held drum under the present current and load: +1 breaks away winding, -1 paying out, 0 held.
+  int breakaway_now(double load) const { return breakaway_at(gear_torque(s_.current, 0.0), load); }
+  void release(int dir) {
+    s_.stuck = false;
+    s_.direction = dir > 0 ? 1 : -1;
+  }
+  // Semi-implicit Euler over h; a sign change of the speed is a stop (caught by the static friction).
+  void advance(double acceleration, double h) {
+    if (s_.stuck) {
+      s_.acceleration = 0.0;
+      return;
+    }
+    s_.acceleration = acceleration;
+    const double w = s_.speed + acceleration * h;
+    if ((s_.direction > 0 && w <= 0.0) || (s_.direction < 0 && w >= 0.0)) {
+      s_.speed = 0.0;
+      s_.stuck = true;
+      s_.direction = 0;
+      return;
+    }
+    s_.speed = w;
+    s_.angle += w * h;
   }
 
   static void validate(const PhysicalDrumMotorParams& p);
@@ -191,20 +232,6 @@ class PhysicalDrumMotor {
     if (-net > p_.down.static_limit(load)) return -1;
     return 0;
   }
-  // Semi-implicit Euler over h; a sign change of the speed is a stop (caught by the static friction).
-  void advance(double acceleration, double h) {
-    s_.acceleration = acceleration;
-    const double w = s_.speed + acceleration * h;
-    if ((s_.direction > 0 && w <= 0.0) || (s_.direction < 0 && w >= 0.0)) {
-      s_.speed = 0.0;
-      s_.stuck = true;
-      s_.direction = 0;
-      return;
-    }
-    s_.speed = w;
-    s_.angle += w * h;
-  }
-
   PhysicalDrumMotorParams p_;
   PhysicalDrumMotorState s_;
 };

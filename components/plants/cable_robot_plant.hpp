@@ -3,6 +3,7 @@
 #include <dynamics/cable_platform.hpp>
 #include <kinematics/cable_robot.hpp>
 #include <motor/drum_motor.hpp>
+#include <motor/physical_drum_motor.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -23,6 +24,7 @@ using kinematics::Vector6d;
 // (q0 = q(reference_pose)); substep (s): integration step inside step(); encoder_counts_per_rev:
 // 2400 (600-line encoder read in quadrature by the paper's PCB); load_cell_noise_std (N): std of the
 // Gaussian noise on each load-cell tension, drawn from std::mt19937_64 seeded with `seed`.
+// motor_model: `motors` (the Table 3 inverse) or `physical_motors` (identified DC motors).
 struct CableRobotPlantParams {
   kinematics::CableRobotGeometry geometry = kinematics::make_icasbot_geometry();
   Vector6d reference_pose = kinematics::icasbot_home_pose();
@@ -31,6 +33,8 @@ struct CableRobotPlantParams {
       motor::icasbot_drum_motor_params(0), motor::icasbot_drum_motor_params(1),
       motor::icasbot_drum_motor_params(2), motor::icasbot_drum_motor_params(3),
       motor::icasbot_drum_motor_params(4), motor::icasbot_drum_motor_params(5)};
+  motor::DrumMotorModel motor_model = motor::DrumMotorModel::table_inverse;
+  std::array<motor::PhysicalDrumMotorParams, 6> physical_motors{};
   double substep = 2.0e-4;
   int encoder_counts_per_rev = 2400;
   double load_cell_noise_std = 0.0;
@@ -80,6 +84,9 @@ struct CableRobotSensors {
 // by the motors. A held drum releases when its motor's breakaway test passes under the solved
 // load. A negative tension is reported (state.slack), not modelled: a slack cable would need a
 // different (free-flight) model. Drums integrate semi-implicitly (see DrumMotor).
+// Physical motors (motor_model: physical): the armature current advances first in each substep;
+// the moving drum's balance J beta_ddot = drive - k r T (k = 1 + sgn(beta_dot) mu_k: the load
+// friction, for T > 0) stays linear in T, so the same solve holds with r^2 s_i k_i / J_i.
 //
 // The constructor allocates (geometry, FK) and throws std::invalid_argument on bad parameters;
 // reset() and step() do not allocate and do not throw.
@@ -91,7 +98,11 @@ class CableRobotPlant {
         fk_(robot_, p_.fk),
         platform_(p_.platform),
         motors_{motor::DrumMotor(p_.motors[0]), motor::DrumMotor(p_.motors[1]), motor::DrumMotor(p_.motors[2]),
-                motor::DrumMotor(p_.motors[3]), motor::DrumMotor(p_.motors[4]), motor::DrumMotor(p_.motors[5])} {
+                motor::DrumMotor(p_.motors[3]), motor::DrumMotor(p_.motors[4]), motor::DrumMotor(p_.motors[5])},
+        physical_{motor::PhysicalDrumMotor(p_.physical_motors[0]), motor::PhysicalDrumMotor(p_.physical_motors[1]),
+                  motor::PhysicalDrumMotor(p_.physical_motors[2]), motor::PhysicalDrumMotor(p_.physical_motors[3]),
+                  motor::PhysicalDrumMotor(p_.physical_motors[4]), motor::PhysicalDrumMotor(p_.physical_motors[5])},
+        is_physical_(p_.motor_model == motor::DrumMotorModel::physical) {
     if (robot_.cable_count() != 6)
       throw std::invalid_argument("CableRobotPlant: the coupled solve needs exactly 6 cables");
     if (p_.platform.z_axis != p_.geometry.z_axis)
@@ -107,12 +118,16 @@ class CableRobotPlant {
   const CableRobotPlantState& state() const { return s_; }
   const CableRobotSensors& sensors() const { return sensors_; }
   const motor::DrumMotor& drum_motor(int i) const { return motors_[static_cast<std::size_t>(i)]; }
+  const motor::PhysicalDrumMotor& physical_drum_motor(int i) const { return physical_[static_cast<std::size_t>(i)]; }
 
   // Platform at `pose` and at rest, every drum held; re-seeds the load-cell noise.
   void reset(const Vector6d& pose) {
     Eigen::Matrix<double, 6, 1> beta;
     robot_.drum_angles(pose, beta);
-    for (int i = 0; i < 6; ++i) motors_[static_cast<std::size_t>(i)].reset(beta[i]);
+    for (int i = 0; i < 6; ++i) {
+      motors_[static_cast<std::size_t>(i)].reset(beta[i]);
+      physical_[static_cast<std::size_t>(i)].reset(beta[i]);
+    }
     rng_.seed(p_.seed);
     noise_.reset();
     s_ = CableRobotPlantState{};
@@ -132,8 +147,13 @@ class CableRobotPlant {
       // The kinematics of a drum state do not depend on the duty: the previous step's final
       // evaluation is reused for the first substep (it is of the same drum state).
       if (!kinematics_current_) update_kinematics();
+      if (is_physical_)
+        for (int i = 0; i < 6; ++i) physical_[static_cast<std::size_t>(i)].update_current(duty[i], h);
       solve_dynamics(duty);
-      for (int i = 0; i < 6; ++i) motors_[static_cast<std::size_t>(i)].advance(s_.drum_accel[i], h);
+      for (int i = 0; i < 6; ++i) {
+        if (is_physical_) physical_[static_cast<std::size_t>(i)].advance(s_.drum_accel[i], h);
+        else motors_[static_cast<std::size_t>(i)].advance(s_.drum_accel[i], h);
+      }
       kinematics_current_ = false;
       last_h_ = h;
     }
@@ -155,7 +175,7 @@ class CableRobotPlant {
   void update_kinematics() {
     const double r = robot_.drum_radius();
     for (int i = 0; i < 6; ++i) {
-      const auto& ms = motors_[static_cast<std::size_t>(i)].state();
+      const motor::DrumMotorState& ms = drum_state(i);
       s_.drum_angle[i] = ms.angle;
       s_.drum_speed[i] = ms.speed;
     }
@@ -185,37 +205,55 @@ class CableRobotPlant {
 
     // A drum released by the breakaway test changes the system, so iterate (at most once per drum).
     for (int pass = 0; pass < 7; ++pass) {
-      Vector6d gain = Vector6d::Zero(), drive = Vector6d::Zero();
+      Vector6d gain = Vector6d::Zero(), drive = Vector6d::Zero(), load_gain = Vector6d::Zero();
       for (int i = 0; i < 6; ++i) {
-        const auto& m = motors_[static_cast<std::size_t>(i)];
-        if (m.state().stuck) continue;
-        gain[i] = 1.0 / m.params().inertia;
-        drive[i] = m.drive_torque(duty[i], m.state().speed, m.state().direction);
+        if (drum_state(i).stuck) continue;
+        if (is_physical_) {
+          const auto& m = physical_[static_cast<std::size_t>(i)];
+          gain[i] = 1.0 / m.params().inertia;
+          drive[i] = m.drive_torque();
+          load_gain[i] = m.load_factor(1.0);  // T > 0 (a slack cable is reported, not modelled)
+        } else {
+          const auto& m = motors_[static_cast<std::size_t>(i)];
+          gain[i] = 1.0 / m.params().inertia;
+          drive[i] = m.drive_torque(duty[i], m.state().speed, m.state().direction);
+          load_gain[i] = 1.0;
+        }
       }
-      const Matrix6d a = d_sinv * (r * r * gain).asDiagonal() + s_j_.transpose();
+      const Vector6d load_coeff = gain.cwiseProduct(load_gain);
+      const Matrix6d a = d_sinv * (r * r * load_coeff).asDiagonal() + s_j_.transpose();
       const Vector6d b = d_sinv * ((r * gain).cwiseProduct(drive) + sdot_xdot) - bias;
       s_.tension = a.partialPivLu().solve(b);
       s_.load_torque = r * s_.tension;
       bool released = false;
       for (int i = 0; i < 6; ++i) {
-        auto& m = motors_[static_cast<std::size_t>(i)];
-        if (!m.state().stuck) continue;
-        const int dir = m.breakaway(duty[i], s_.load_torque[i]);
-        if (dir != 0) {
-          m.release(dir);
-          released = true;
+        if (!drum_state(i).stuck) continue;
+        int dir = 0;
+        if (is_physical_) {
+          auto& m = physical_[static_cast<std::size_t>(i)];
+          dir = m.breakaway_now(s_.load_torque[i]);
+          if (dir != 0) m.release(dir);
+        } else {
+          auto& m = motors_[static_cast<std::size_t>(i)];
+          dir = m.breakaway(duty[i], s_.load_torque[i]);
+          if (dir != 0) m.release(dir);
         }
+        released = released || dir != 0;
       }
       if (!released) {
-        s_.drum_accel = gain.cwiseProduct(drive - s_.load_torque);
+        s_.drum_accel = gain.cwiseProduct(drive - load_gain.cwiseProduct(s_.load_torque));
         break;
       }
     }
     s_.pose_accel = lu_.solve(-r * s_.drum_accel - sdot_xdot);
     s_.stuck_mask = 0;
     for (int i = 0; i < 6; ++i)
-      if (motors_[static_cast<std::size_t>(i)].state().stuck) s_.stuck_mask |= 1u << i;
+      if (drum_state(i).stuck) s_.stuck_mask |= 1u << i;
     s_.slack = !(s_.tension.minCoeff() > 0.0);
+  }
+
+  const motor::DrumMotorState& drum_state(int i) const {
+    return is_physical_ ? physical_[static_cast<std::size_t>(i)].state() : motors_[static_cast<std::size_t>(i)].state();
   }
 
   void sample_sensors() {
@@ -233,6 +271,8 @@ class CableRobotPlant {
   kinematics::CableForwardKinematics fk_;
   dynamics::CablePlatform platform_;
   std::array<motor::DrumMotor, 6> motors_;
+  std::array<motor::PhysicalDrumMotor, 6> physical_;
+  bool is_physical_ = false;
   CableRobotPlantState s_;
   CableRobotSensors sensors_;
   std::mt19937_64 rng_;

@@ -39,6 +39,8 @@ nodes:
     params:
       channels: 6
       motors: ${motors}
+      motor_model: table_inverse  # or physical (variant physical)
+      drum_motors_physical: ${drum_motors_physical}
       plant_mismatch: 1.0
       mass: 0.2
       drum_radius: ${geometry.drum_radius}
@@ -64,6 +66,11 @@ variants:
     nodes:
       sweep: {params: {load_mass: 0.46}}
       plant: {params: {mass: 0.46}}
+  physical:
+    description: the DC motors identified from Tables 2-3 (drum_motors_physical) instead of the
+      Table 3 inverse; the fit then gives the tables back approximately, as on the rig
+    nodes:
+      plant: {params: {motor_model: physical}}
   hw:
     description: the real motors through a motor-controller board (or servoflow board-emu --motors 6 --model drum)
     clock: {mode: realtime}

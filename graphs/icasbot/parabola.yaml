@@ -85,6 +85,8 @@ nodes:
       geometry: ${geometry}
       platform: ${platform}
       motors: ${motors}
+      motor_model: table_inverse   # or physical: the DC motors identified from Tables 2-3 (variant physical)
+      drum_motors_physical: ${drum_motors_physical}
       plant_mismatch: 1.0
       motor_mismatch: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]  # per motor, times plant_mismatch (robustness.yaml varies them)
       substep: 5.0e-4          # 2 substeps per tick: tracking within 1e-5 m of 0.2 ms substeps, tensions within 0.01 N
@@ -176,6 +178,11 @@ variants:
           feedback_rate: 500Hz
           zero_on_activate: false
         outputs: {sensors: /icasbot/sensors}
+  physical:
+    description: the plant's drum motors are the DC motors identified from Tables 2-3
+      (drum_motors_physical), so the PWM map is an approximation of the plant, as on the rig
+    nodes:
+      plant: {params: {motor_model: physical}}
   step_200ms:
     description: the paper's 0.2 s control step (duty held 0.2 s); encoders still sampled at 100 Hz
     nodes:

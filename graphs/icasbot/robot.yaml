@@ -77,8 +77,8 @@ motors:
   inertia: 3.0e-3     # kg*m^2 at the drum (ASSUMED: fitted so a start from rest resembles Table 2;
                       # mechanical time constant 0.05-0.08 s)
 
-# PHYSICAL DRUM MOTORS, the second motor model (components/motor/physical_drum_motor.hpp; not yet
-# selectable by the plants): a 12 V armature (R, L, Km = Kb) behind an H-bridge, the 1:175 gearbox
+# PHYSICAL DRUM MOTORS, the second motor model (components/motor/physical_drum_motor.hpp; the
+# plants' `motor_model: physical`, the graphs' variant `physical`): a 12 V armature (R, L, Km = Kb) behind an H-bridge, the 1:175 gearbox
 # (efficiency driving / back-driven), the drum (J) and a friction with Coulomb, Stribeck, viscous,
 # load-proportional and static (breakaway) parts per direction. IDENTIFIED from Tables 3 and 2
 # above by motor::identify_drum_motor (Levenberg-Marquardt, components/motor/

@@ -50,6 +50,11 @@ struct CableRobotPlantParamsBinding {
     p.platform = platform.build(robot.axis());
     const auto drums = motors.build(6, motor::DrumMotorParams{}.max_substep);
     for (std::size_t i = 0; i < 6; ++i) p.motors[i] = drums[i];
+    p.motor_model = motors.model;
+    if (p.motor_model == motor::DrumMotorModel::physical) {
+      const auto physical = motors.build_physical(6, motor::PhysicalDrumMotorParams{}.max_substep);
+      for (std::size_t i = 0; i < 6; ++i) p.physical_motors[i] = physical[i];
+    }
     p.substep = substep;
     p.encoder_counts_per_rev = counts_per_rev;
     p.load_cell_noise_std = noise_std;
@@ -73,6 +78,7 @@ inline std::vector<std::pair<std::string, std::string>> robot_file_plant_params(
   return {{"geometry", "${geometry}"},
           {"platform", "${platform}"},
           {"motors", "${motors}"},
+          {"drum_motors_physical", "${drum_motors_physical}"},
           {"counts_per_rev", "${encoders.counts_per_rev}"},
           {"load_cell_noise_std", "${load_cells.noise_std}"},
           {"seed", "${load_cells.seed}"}};

@@ -1,7 +1,8 @@
 // plant.drum_load: the calibration rig of Section 4.1, one ICaSbot drum motor per channel lifting
 // or lowering a mass that hangs on its cable (components/motor/hanging_load_drum.hpp: the drum
-// motor of the robot, consistent with Tables 2 and 3 by construction, with load torque r m g and
-// inertia m r^2 of the mass).
+// motor of the robot with load torque r m g and inertia m r^2 of the mass). motor_model:
+// table_inverse (default) is consistent with Tables 2 and 3 by construction; physical is the DC
+// motor identified from them (drum_motors_physical, the robot file's rows).
 //   input:   pwm        (ActuatorCommand[n], 1: signed duty, + winds: lifts the mass; held over each period)
 //   outputs: drum_state (JointState[n], rad: true beta, beta_dot, beta_ddot; effort = cable tension, N)
 //            sensors    (SensorFrame[n] + n load cells: encoder counts floor(beta cpr / 2 pi), tension in N)
@@ -35,11 +36,15 @@ class DrumLoadPlantBlock : public Block {
   void publish();
 
   int channels_ = 6;
-  DrumMotorTablesBinding motors_;  // motors.*, plant_mismatch
+  template <class Drums>
+  void publish_from(const Drums& drums);
+
+  DrumMotorTablesBinding motors_;  // motors.*, plant_mismatch, motor_model, drum_motors_physical.*
   double mass_ = 0.2, drum_radius_ = 0.015, gravity_ = 9.81;
   double substep_ = 1.0e-4;
   int counts_per_rev_ = 2400;
-  std::vector<motor::HangingLoadDrum> drums_;
+  std::vector<motor::HangingLoadDrum> drums_;             // motor_model: table_inverse
+  std::vector<motor::PhysicalHangingLoadDrum> physical_;  // motor_model: physical
   std::optional<estimation::Encoder> encoder_;
   Input<ActuatorCommand> pwm_;
   Output<JointState> state_;
@@ -58,8 +63,13 @@ void DrumLoadPlantBlock::declare_params(ParamSchema& s) {
 
 void DrumLoadPlantBlock::configure(ConfigureContext& ctx) {
   drums_.clear();
-  const auto motors = motors_.build(static_cast<std::size_t>(channels_), substep_);
-  for (const auto& p : motors) drums_.emplace_back(p, motor::HangingLoad{mass_, drum_radius_, gravity_});
+  physical_.clear();
+  const motor::HangingLoad load{mass_, drum_radius_, gravity_};
+  const auto n = static_cast<std::size_t>(channels_);
+  if (motors_.model == motor::DrumMotorModel::physical)
+    for (const auto& p : motors_.build_physical(n, substep_)) physical_.emplace_back(p, load);
+  else
+    for (const auto& p : motors_.build(n, substep_)) drums_.emplace_back(p, load);
   encoder_.emplace(estimation::EncoderConfig{counts_per_rev_, false});
   ctx.input("pwm", pwm_, channels_, "1", "signed duty per drum (fraction, + winds: lifts the mass)");
   ctx.output("drum_state", state_, channels_, "rad", "true drum angle, speed, acceleration; effort = cable tension (N)");
@@ -69,13 +79,20 @@ void DrumLoadPlantBlock::configure(ConfigureContext& ctx) {
 
 void DrumLoadPlantBlock::activate() {
   for (auto& d : drums_) d.reset();
+  for (auto& d : physical_) d.reset();
 }
 
 void DrumLoadPlantBlock::publish() {
+  if (physical_.empty()) publish_from(drums_);
+  else publish_from(physical_);
+}
+
+template <class Drums>
+void DrumLoadPlantBlock::publish_from(const Drums& drums) {
   JointState& s = state_.value();
   SensorFrame& f = sensors_.value();
   for (int i = 0; i < channels_; ++i) {
-    const motor::HangingLoadDrum& d = drums_[static_cast<std::size_t>(i)];
+    const auto& d = drums[static_cast<std::size_t>(i)];
     s.position[i] = d.state().angle;
     s.velocity[i] = d.state().speed;
     s.acceleration[i] = d.state().acceleration;
@@ -87,8 +104,11 @@ void DrumLoadPlantBlock::publish() {
 
 Status DrumLoadPlantBlock::step(const StepContext& ctx) {
   if (ctx.tick > 0)
-    for (int i = 0; i < channels_; ++i)
-      drums_[static_cast<std::size_t>(i)].step(pwm_.has_data() ? pwm_->value[i] : 0.0, ctx.dt);
+    for (int i = 0; i < channels_; ++i) {
+      const double duty = pwm_.has_data() ? pwm_->value[i] : 0.0;
+      if (physical_.empty()) drums_[static_cast<std::size_t>(i)].step(duty, ctx.dt);
+      else physical_[static_cast<std::size_t>(i)].step(duty, ctx.dt);
+    }
   publish();
   return std::isfinite(state_.value().position[0]) ? Status::ok() : Status::fault("drum state is not finite");
 }
@@ -97,4 +117,4 @@ Status DrumLoadPlantBlock::step(const StepContext& ctx) {
 }  // namespace servoflow
 
 SERVOFLOW_REGISTER_BLOCK(servoflow::DrumLoadPlantBlock, "plant.drum_load",
-                         "calibration rig: ICaSbot drum motors (Tables 2-3) each lifting a hanging mass; drums, encoders, load cells")
+                         "calibration rig: ICaSbot drum motors (Tables 2-3 or physical) each lifting a hanging mass; drums, encoders, load cells")

@@ -8,7 +8,7 @@ target_include_directories(test_blocks PRIVATE ${PROJECT_SOURCE_DIR}/tests/hil)
 target_link_libraries(test_blocks PRIVATE servoflow::testing servoflow::control servoflow::motor servoflow::estimation
                       servoflow::dynamics servoflow::kinematics servoflow::plants servoflow::pwm_map
                       servoflow::trajectory servoflow::board servoflow::sources
-                      servoflow::math servoflow::filters servoflow::systems GTest::gtest GTest::gtest_main)
+                      servoflow::math servoflow::filters servoflow::systems yaml-cpp GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_blocks PRIVATE
   SERVOFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SERVOFLOW_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"

@@ -2,11 +2,17 @@
 // holding its rest pose with the gravity torque of the closed-form arm, plant.cable_robot's rest
 // tensions against the platform's force and moment balance, plant.drum_load's steady speed against
 // the inverse of the paper's Table 3 (its construction), and every plant's one-tick delay.
+// motor_model: physical: both ICaSbot plants against the components driven the same way, the
+// drum's steady speed against the physical motor's closed form, and the errors for missing rows.
 
 #include <cmath>
 
+#include <yaml-cpp/yaml.h>
+
 #include "block_test.hpp"
 #include "kinematics/cable_robot.hpp"
+#include "motor/hanging_load_drum.hpp"
+#include "plants/cable_robot_plant.hpp"
 #include "pwm_map/pwm_tables.hpp"
 
 namespace servoflow::test {
@@ -120,6 +126,143 @@ TEST(DrumLoadPlant, SteadySpeedIsTable3sInverseAndRestHoldsTheMass) {
     EXPECT_NEAR(s.velocity[i] * 60 / kTwoPi, want, 1e-3) << "motor " << i;
     EXPECT_NEAR(s.effort[i], m * g, 1e-9);  // lifting at constant speed: tension = weight
   }
+}
+
+const std::string kRobotFile = std::string(SERVOFLOW_SOURCE_DIR) + "/graphs/icasbot/robot.yaml";
+
+// The robot file's physical motors, read independently of the plants' binding.
+std::vector<motor::PhysicalDrumMotorParams> robot_file_physical_motors(double max_substep) {
+  const YAML::Node n = YAML::LoadFile(kRobotFile)["drum_motors_physical"];
+  motor::PhysicalDrumMotorParams common;
+  common.supply_voltage = n["supply_voltage"].as<double>();
+  common.gear_ratio = n["gear_ratio"].as<double>();
+  common.inductance = n["inductance"].as<double>();
+  common.efficiency_drive = n["efficiency_drive"].as<double>();
+  common.efficiency_back = n["efficiency_back"].as<double>();
+  common.dead_band = n["dead_band"].as<double>();
+  common.max_substep = max_substep;
+  using Rows = std::vector<std::vector<double>>;
+  return motor::physical_drum_motors_from_rows(common, n["motor"].as<Rows>(), n["up"].as<Rows>(), n["down"].as<Rows>(),
+                                               "robot.yaml");
+}
+
+// Steady duty of the physical model at drum speed w >= 0 in direction dir, written out from its
+// equations (bridge, armature at di/dt = 0, gearbox, friction), not through the component.
+double physical_steady_duty(const motor::PhysicalDrumMotorParams& p, double w, int dir, double load) {
+  const motor::DrumFriction& f = dir > 0 ? p.up : p.down;
+  const double friction = f.coulomb + f.stribeck * std::exp(-(w / f.stribeck_speed) * (w / f.stribeck_speed)) +
+                          f.viscous * w + p.load_friction * std::abs(load);
+  const double t_gear = load + dir * friction;  // what the gearbox must put on the drum
+  const double ke = p.gear_ratio * p.torque_constant;
+  const double ideal = t_gear * dir >= 0.0 ? t_gear / p.efficiency_drive : t_gear * p.efficiency_back;
+  const double v = p.resistance * ideal / ke + ke * dir * w;
+  return v / p.supply_voltage;  // dead_band 0 in the robot file
+}
+
+TEST(DrumLoadPlant, PhysicalModelIsTheComponentAndTurnsAtItsClosedFormSpeed) {
+  const double m = 0.2, r = 0.015, g = 9.81, dt = 1e-3;
+  const auto motors = robot_file_physical_motors(1e-4);
+  ASSERT_EQ(motors[0].dead_band, 0.0);
+  auto h = plugin_block("plant.drum_load");
+  h.configure("{channels: 2, mass: 0.2, drum_radius: 0.015, gravity: 9.81, motor_model: physical, "
+              "drum_motors_physical: \"${drum_motors_physical}\"}",
+              dt, kRobotFile);
+  h.activate();
+  ASSERT_TRUE(h.step().is_ok());
+  std::vector<motor::PhysicalHangingLoadDrum> ref;
+  for (int i = 0; i < 2; ++i) ref.emplace_back(motors[static_cast<std::size_t>(i)], motor::HangingLoad{m, r, g});
+  const double duty[2] = {0.20, -0.12};  // motor 1 lifts, motor 2 lowers (Table 3 down needs ~ 6 % at rest)
+  h.set_input("pwm", actuator(h, "pwm", {duty[0], duty[1]}));
+  for (int k = 1; k <= 8000; ++k) {
+    ASSERT_TRUE(h.step().is_ok());
+    ASSERT_EQ(h.allocations(), 0);
+    const JointState& s = h.output<JointState>("drum_state");
+    for (int i = 0; i < 2; ++i) {
+      auto& d = ref[static_cast<std::size_t>(i)];
+      d.step(duty[i], dt);
+      ASSERT_NEAR(s.position[i], d.state().angle, 1e-12) << "motor " << i << " tick " << k;
+      ASSERT_NEAR(s.velocity[i], d.state().speed, 1e-12);
+      ASSERT_NEAR(s.acceleration[i], d.state().acceleration, 1e-12);
+      ASSERT_NEAR(s.effort[i], d.tension(), 1e-12);
+    }
+  }
+  const JointState& s = h.output<JointState>("drum_state");
+  const double tau = r * m * g;
+  for (int i = 0; i < 2; ++i) {
+    const int dir = duty[i] > 0 ? 1 : -1;
+    const auto& p = motors[static_cast<std::size_t>(i)];
+    ASSERT_EQ(dir * s.velocity[i] > 0.0, true) << "motor " << i << " turns the way it is driven";
+    // The speed where the closed form needs exactly the applied duty, by bisection.
+    double lo = 0.0, hi = 20.0;
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (dir * physical_steady_duty(p, mid, dir, tau) < std::abs(duty[i]) ? lo : hi) = mid;
+    }
+    EXPECT_NEAR(s.velocity[i], dir * 0.5 * (lo + hi), 1e-9) << "motor " << i;
+    EXPECT_NEAR(s.effort[i], m * g, 1e-9);  // constant speed: tension = weight
+  }
+}
+
+TEST(DrumLoadPlant, PhysicalModelNeedsTheRobotFilesRows) {
+  auto h = plugin_block("plant.drum_load");
+  std::string e = h.configure_error("{channels: 2, motor_model: physical}");
+  EXPECT_NE(e.find("motor_model: physical needs drum_motors_physical"), std::string::npos) << e;
+  e = h.configure_error("{motor_model: physics}");
+  EXPECT_NE(e.find("table_inverse"), std::string::npos) << e;
+  EXPECT_NE(e.find("physical"), std::string::npos) << e;
+  e = h.configure_error("{channels: 1, motor_model: physical, drum_motors_physical: {motor: [[2.1, 0.0018, 0.003]], "
+                        "up: [[0, 0.08, 3.7, 0.01, 0.1, 0.3]], down: [[0.03, 0.07, 4.2, 0, 0.11, 0.4]]}}");
+  EXPECT_NE(e.find("drum_motors_physical.motor"), std::string::npos) << e;
+  e = h.configure_error("{channels: 1, motor_model: physical, drum_motors_physical: {motor: [[2.1, 0.0018, 0.003, 0.2]], "
+                        "up: [[0, 0.08, 3.7, 0.01, 0.1, 0.3]], down: []}}");
+  EXPECT_NE(e.find("one row per motor"), std::string::npos) << e;
+  e = h.configure_error("{channels: 1, motor_model: physical, drum_motors_physical: {motor: [[-2.1, 0.0018, 0.003, 0.2]], "
+                        "up: [[0, 0.08, 3.7, 0.01, 0.1, 0.3]], down: [[0.03, 0.07, 4.2, 0, 0.11, 0.4]]}}");
+  EXPECT_NE(e.find("motor 1: PhysicalDrumMotor: resistance must be finite and > 0"), std::string::npos) << e;
+  e = h.configure_error("{channels: 3, motor_model: physical, drum_motors_physical: \"${drum_motors_physical}\"}", 1e-3,
+                        kRobotFile);
+  EXPECT_EQ(e, "");
+  e = h.configure_error("{channels: 7, motor_model: physical, drum_motors_physical: \"${drum_motors_physical}\"}", 1e-3,
+                        kRobotFile);
+  EXPECT_NE(e.find("7 drums need as many motor rows, got 6"), std::string::npos) << e;
+}
+
+TEST(CableRobotPlant, PhysicalModelIsTheComponentAndRestsBalancingTheWeight) {
+  const double dt = 1e-3;
+  auto h = plugin_block("plant.cable_robot");
+  h.configure("{motor_model: physical, drum_motors_physical: \"${drum_motors_physical}\", substep: 5.0e-4}",
+              dt, kRobotFile);
+  h.activate();
+  plants::CableRobotPlantParams p;  // both: the default geometry and platform (the robot file's)
+  p.motor_model = motor::DrumMotorModel::physical;
+  const auto motors = robot_file_physical_motors(motor::PhysicalDrumMotorParams{}.max_substep);
+  for (std::size_t i = 0; i < 6; ++i) p.physical_motors[i] = motors[i];
+  p.substep = 5.0e-4;
+  plants::CableRobotPlant ref(p);
+  // At rest under zero duty every drum is held by its static friction: the weight is balanced.
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(h.step().is_ok());
+  const kinematics::Vector6d home = kinematics::icasbot_home_pose();
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(h.output<TaskState>("pose").pose[j], home[j], 1e-12);
+  EXPECT_NEAR(h.output<JointState>("drum_state").effort.head<6>().sum(), 6 * 1.962, 0.05);
+  EXPECT_NEAR(h.output<JointState>("drum_state").effort.head<6>().sum(), ref.state().tension.sum(), 1e-9);
+  // Lifting the platform: every drum winds at 20 % duty; block and component stay together.
+  const kinematics::Vector6d duty = kinematics::Vector6d::Constant(0.2);
+  h.set_input("pwm", actuator(h, "pwm", {0.2, 0.2, 0.2, 0.2, 0.2, 0.2}));
+  for (int k = 1; k < 5; ++k) ref.step(kinematics::Vector6d::Zero(), dt);  // the block's ticks 1-4
+  for (int k = 0; k < 600; ++k) {
+    ASSERT_TRUE(h.step().is_ok()) << "tick " << k;
+    ASSERT_EQ(h.allocations(), 0);
+    ref.step(duty, dt);
+    const TaskState& x = h.output<TaskState>("pose");
+    const JointState& d = h.output<JointState>("drum_state");
+    for (int j = 0; j < 6; ++j) {
+      ASSERT_NEAR(x.pose[j], ref.state().pose[j], 1e-12) << "tick " << k;
+      ASSERT_NEAR(d.velocity[j], ref.state().drum_speed[j], 1e-12);
+      ASSERT_NEAR(d.effort[j], ref.state().tension[j], 1e-9);
+    }
+  }
+  EXPECT_GT(ref.state().drum_speed.minCoeff(), 0.5) << "every drum winds";
+  EXPECT_FALSE(ref.state().slack);
 }
 
 }  // namespace
