@@ -5,6 +5,9 @@
 # ~1 cm for the proposed speed + torque feedforward with PID (a reduction of more than 50 %), and a
 # mean motor-speed error below 0.7 rad/s. Errors are measured at the reference's 100 Hz samples
 # (the plant's pose at or before each), over the path (0 <= t <= 5.68 s: at 5.69 s the reference stops dead).
+# The plant's drum motors are the physical ones identified from Tables 2-3 (variant physical), so
+# the PWM map only approximates the plant, as on the rig; for the Table 3 inverse of before:
+#   --set plant.motor_model=table_inverse
 
 experiment: icasbot_comparison
 description: >-
@@ -13,14 +16,14 @@ description: >-
 graph: parabola.yaml
 
 runs:
-  - {name: traditional, variants: [traditional], paper: {max_err: 3.0}}
-  - {name: speed_feedforward, variants: [speed_feedforward]}
-  - {name: eq18, variants: [eq18]}
-  - {name: eq19, variants: [eq19], paper: {max_err: 1.0, mean_speed_err: 0.7}}
-  - {name: traditional_200ms, variants: [traditional, step_200ms], paper: {max_err: 3.0}}
-  - {name: speed_feedforward_200ms, variants: [speed_feedforward, step_200ms]}
-  - {name: eq18_200ms, variants: [eq18, step_200ms]}
-  - {name: eq19_200ms, variants: [eq19, step_200ms], paper: {max_err: 1.0, mean_speed_err: 0.7}}
+  - {name: traditional, variants: [traditional, physical], paper: {max_err: 3.0}}
+  - {name: speed_feedforward, variants: [speed_feedforward, physical]}
+  - {name: eq18, variants: [eq18, physical]}
+  - {name: eq19, variants: [eq19, physical], paper: {max_err: 1.0, mean_speed_err: 0.7}}
+  - {name: traditional_200ms, variants: [traditional, step_200ms, physical], paper: {max_err: 3.0}}
+  - {name: speed_feedforward_200ms, variants: [speed_feedforward, step_200ms, physical]}
+  - {name: eq18_200ms, variants: [eq18, step_200ms, physical]}
+  - {name: eq19_200ms, variants: [eq19, step_200ms, physical], paper: {max_err: 1.0, mean_speed_err: 0.7}}
 
 metrics:
   - name: max_err

@@ -9,6 +9,9 @@
 //     (max and RMS tracking error, mean and max drum-speed error, tension range, peak duty) is
 //     printed next to the paper's figures for the report (paper: traditional ~3 cm, proposed
 //     ~1 cm, mean speed error < 0.7 rad/s);
+//   - on the physical drum motors (variant physical, identified from Tables 2-3, so the PWM map
+//     is an approximation of the plant) at the paper's 0.2 s step: traditional worse than eq19 by
+//     more than 2x, eq19 within 1.5 cm, no slack cable;
 //   - a slack cable in the plant stops the run with a fault that says so;
 //   - the lockstep real-time factor of the default graph is printed (never asserted).
 
@@ -262,6 +265,21 @@ TEST(IcasbotGraph, Eq19WithAWeakerMotorThanCalibrated) {
   const Metrics trad = run("traditional_mismatch_1.2", {"traditional"}, 123, {"plant.plant_mismatch=1.2"});
   EXPECT_LT(weak.max_err_cm, trad.max_err_cm);
   EXPECT_GT(weak.t_min, 0.0);
+}
+
+// The paper's comparison on the physical drum motors (DC motor + gearbox + friction identified from
+// Tables 2 and 3): the feedforward no longer inverts the plant exactly, as on the rig. Issue 18's
+// bounds, and the measured figures within 5 % so a changed model or law does not pass silently.
+TEST(IcasbotGraph, ComparisonOnThePhysicalMotorsAtThePapersStep) {
+  const Metrics trad = run("traditional_physical_200ms", {"traditional", "step_200ms", "physical"}, 209);
+  const Metrics eq19 = run("eq19_physical_200ms", {"eq19", "step_200ms", "physical"}, 209);
+  EXPECT_GT(trad.max_err_cm, 2.0 * eq19.max_err_cm);
+  EXPECT_LE(eq19.max_err_cm, 1.5);
+  EXPECT_GT(trad.t_min, 0.0);
+  EXPECT_GT(eq19.t_min, 0.0);
+  EXPECT_NEAR(trad.max_err_cm, 3.5073, 0.05 * 3.5073);
+  EXPECT_NEAR(eq19.max_err_cm, 0.2439, 0.05 * 0.2439);
+  EXPECT_NEAR(eq19.mean_speed_err, 0.07197, 0.05 * 0.07197);
 }
 
 // A slack cable is a fault of the plant: the run stops and the message says which and how slack.

@@ -138,13 +138,13 @@ TEST(IcasbotComparison, ProposedControllerHalvesTheTraditionalError) {
     EXPECT_LT(e, 0.5 * t) << "a reduction of more than 50 %";
     EXPECT_LT(std::stod(s[eq19]["mean_speed_err"]), 0.7) << eq19;
   }
-  // What this model measures (deterministic lockstep runs), to 5 %: a broken term of the law
-  // (e.g. the PWM map's torque feedforward removed: eq19 0.19 -> 0.62 cm) must not pass.
+  // What this model measures (deterministic lockstep runs; the physical drum motors, the
+  // experiment's default), to 5 %: a broken term of the law must not pass.
   const std::map<std::string, std::pair<double, double>> measured = {  // max_err cm, mean_speed_err rad/s
-      {"traditional", {3.3933, 0.53191}},     {"speed_feedforward", {0.63490, 0.12195}},
-      {"eq18", {0.21608, 0.043291}},          {"eq19", {0.19115, 0.042080}},
-      {"traditional_200ms", {3.4390, 0.53065}}, {"speed_feedforward_200ms", {0.61812, 0.14674}},
-      {"eq18_200ms", {0.19510, 0.084030}},    {"eq19_200ms", {0.20218, 0.089692}}};
+      {"traditional", {3.4616, 0.55055}},     {"speed_feedforward", {0.65006, 0.12864}},
+      {"eq18", {0.10858, 0.045068}},          {"eq19", {0.10243, 0.044051}},
+      {"traditional_200ms", {3.5072, 0.54667}}, {"speed_feedforward_200ms", {0.64967, 0.14423}},
+      {"eq18_200ms", {0.27358, 0.078825}},    {"eq19_200ms", {0.24393, 0.080379}}};
   for (const auto& [run, m] : measured) {
     EXPECT_NEAR(std::stod(s[run]["max_err"]), m.first, 0.05 * m.first) << run;
     EXPECT_NEAR(std::stod(s[run]["mean_speed_err"]), m.second, 0.05 * m.second) << run;
