@@ -2,7 +2,9 @@
 // loads in lockstep against the sim drum motors (built from Tables 2 and 3), then `servoflow fit`,
 // whose tables are compared here, independently of the tool's own --compare, with the tables
 // the motors were built from: PWM predicted on a grid of speeds and both loads, and coefficients.
-// Then the tool's errors for bad input. DDS domains 180-189.
+// Then the same round trip on the physical drum motors (motor_model: physical), whose tables come
+// back only as well as the identification reproduced them. Then the tool's errors for bad input.
+// DDS domains 180-189, 212.
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -193,6 +195,49 @@ TEST(Calibration, SweepOnTheSimMotorsGivesBackTheTables) {
   // Table 3), so the fit gives back Table 2 only as closely as the motor reproduces it (docs/results/icasbot.md).
   EXPECT_LT(worst_tr, 20.0);
   EXPECT_LT(sum_tr / 12.0, 7.0);
+}
+
+// The sweep on the physical motors (identified from Tables 2-3 in docs/drum-motor-physics.md): the
+// fitted tables differ from the paper's by (model - table) + (fit - model). The first is the
+// identification's residual per motor and direction (its accuracy table, n = 0-50 rpm, both loads,
+// checked by tests/unit/motor/test_drum_motor_identification.cpp); the second is the polynomial
+// through the model's non-polynomial curve plus encoder counts, measured <= 0.2 % PWM: bound +0.1 %
+// steady state, +0.3 % transient. Measured worst: Table 3 0.76 %, Table 2 9.58 % (motor 3 up,
+// which no monotone motor reproduces), 2.51 % without it.
+TEST(Calibration, SweepOnThePhysicalMotorsGivesBackTheTablesWithinTheIdentificationsResiduals) {
+  const fs::path out = out_dir("calibration_physical");
+  Child exp({"experiment", kExperiment.string(), "--out", out.string(), "--domain", "212", "--jobs", "2", "--no-progress",
+             "--set", "plant.motor_model=physical"},
+            (out / "experiment.out").string());
+  ASSERT_EQ(exp.wait(), 0) << exp.err() << slurp(out / "experiment.out");
+  const fs::path tables = out / "tables.yaml";
+  Child fit({"fit", out.string(), "--out", tables.string()}, (out / "fit.out").string());
+  ASSERT_EQ(fit.wait(), 0) << fit.err() << slurp(out / "fit.out");
+  // Identification residuals, max |dPWM| %, motors 1-6 (docs/drum-motor-physics.md, Accuracy).
+  const double ident_t3[2][6] = {{0.24, 0.26, 1.04, 0.21, 0.80, 0.43}, {0.44, 0.15, 0.12, 0.28, 0.38, 0.12}};
+  const double ident_t2[2][6] = {{1.13, 1.50, 9.82, 1.64, 1.74, 1.31}, {1.19, 1.55, 3.70, 2.40, 1.63, 1.15}};
+  const YAML::Node y = YAML::LoadFile(tables.string());
+  double worst_ss = 0.0, worst_tr = 0.0;
+  for (int d = 0; d < 2; ++d) {
+    const bool up = d == 0;
+    const auto ss = rows(y, "steady_state", up ? "up" : "down");
+    const auto tr = rows(y, "transient", up ? "up" : "down");
+    ASSERT_EQ(ss.size(), 6u);
+    ASSERT_EQ(tr.size(), 6u);
+    for (std::size_t m = 0; m < 6; ++m) {
+      const double e3 = max_pwm_difference(ss[m], up ? pm::kIcasbotTable3[m].up : pm::kIcasbotTable3[m].down);
+      const double e2 = max_pwm_difference(tr[m], up ? pm::kIcasbotTable2[m].up : pm::kIcasbotTable2[m].down);
+      EXPECT_LE(e3, ident_t3[d][m] + 0.1) << "Table 3, motor " << m + 1 << (up ? " up" : " down");
+      EXPECT_LE(e2, ident_t2[d][m] + 0.3) << "Table 2, motor " << m + 1 << (up ? " up" : " down");
+      worst_ss = std::max(worst_ss, e3);
+      worst_tr = std::max(worst_tr, e2);
+    }
+  }
+  // And the figures as measured (deterministic), so a changed model does not pass silently.
+  EXPECT_NEAR(worst_ss, 0.7625, 0.01);
+  EXPECT_NEAR(worst_tr, 9.5772, 0.01);
+  std::printf("physical motors: fitted tables vs the paper's, worst steady state %.4f %% PWM, transient %.4f %% PWM\n",
+              worst_ss, worst_tr);
 }
 
 TEST(Calibration, FitRejectsBadInput) {
