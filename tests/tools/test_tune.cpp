@@ -5,8 +5,9 @@
 //   - the ICaSbot speed loop (parabola.yaml, eq18, the paper's 0.2 s step): Ku and Pu against the
 //     sampled (zero-order hold) model of one drum linearised at its operating speed from Table 3,
 //     with the gains printed next to the paper's Table 4; a bounded runtime;
+//   - the same loop on the physical drum motors (variant physical): Ku, Pu as measured;
 //   - the errors: node not found (lists the PID nodes), not a PID, no oscillation in the kp range.
-// DDS domains 190-199.
+// DDS domains 190-199, 214.
 
 #include <gtest/gtest.h>
 
@@ -107,6 +108,25 @@ TEST(Tune, MotorPidAgainstTheMotorsFrequencyResponse) {
   EXPECT_NE(text.find("PID ki [V/(rad*s)]"), std::string::npos) << text;
   for (const char* f : {"tune.md", "ultimate.png", "relay.png", "reaction.png", "runs/relay/motor.estimate.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+}
+
+// On the physical drum motors the kp search ends where a cable goes slack (kp >= 0.1855 at
+// t = 0.40 s, a fault counted as unstable) just above the last decaying run (0.1835, decay 0.85):
+// Ku 0.1845, Pu 0.90 s, as measured, within the search's 2 % bracket and 5 % on the period.
+TEST(Tune, IcasbotSpeedLoopOnThePhysicalMotorsAtThePapersStep) {
+  const fs::path out = out_dir("tune_icasbot_physical");
+  Child c({"tune", (kSource / "graphs/icasbot/parabola.yaml").string(), "--loop", "controller.speed", "--variant",
+           "eq18", "--variant", "step_200ms", "--variant", "physical", "--method", "ultimate", "--domain", "214", "--out",
+           out.string(), "--no-progress"},
+          (out / "stdout.txt").string());
+  const int rc = c.wait(std::chrono::seconds(60));
+  const std::string text = slurp(out / "stdout.txt");
+  ASSERT_EQ(rc, 0) << c.err() << text;
+  const auto r = read_tune_csv(out / "tune.csv");
+  ASSERT_EQ(r.at("ultimate").at("ok"), 1);
+  EXPECT_NEAR(r.at("ultimate").at("ku"), 0.1845, 0.02 * 0.1845);
+  EXPECT_NEAR(r.at("ultimate").at("pu"), 0.90, 0.05 * 0.90);
+  EXPECT_NE(text.find("slack cable"), std::string::npos) << "the boundary is a slack cable: " << text;
 }
 
 TEST(Tune, IcasbotSpeedLoopAtThePapersStep) {
