@@ -118,8 +118,12 @@ class Child {
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
     posix_spawn_file_actions_addclose(&fa, fds[0]);
-    if (!stdout_file.empty())
+    if (!stdout_file.empty()) {
+      // Its folder may not exist yet when this is the first test of a clean build to write there.
+      std::error_code ec;
+      std::filesystem::create_directories(std::filesystem::path(stdout_file).parent_path(), ec);
       posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    }
     std::vector<std::string> all{program};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
