@@ -531,9 +531,16 @@ double max_jitter_ms_at(const std::string& err, const std::string& rate) {
   return std::stod(m[1]) * 1e-3;
 }
 
-TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
-  const fs::path sim_dir = out_dir("icasbot_sim");
-  Process sim({kBin, "run", kParabola, "--domain", "170", "--no-progress", "--record", sim_dir.string()});
+// One comparison of the emulated rig with the lockstep simulation: sim_extra selects the
+// simulation's plant, emu_extra the emulator's rig (the hw run has no plant of its own). Skips
+// (GTEST_SKIP, returning) as described above.
+void icasbot_rig_against_simulation(const std::string& tag, const std::vector<std::string>& sim_extra,
+                                    const std::vector<std::string>& emu_extra, int sim_domain, int hw_domain) {
+  const fs::path sim_dir = out_dir(tag + "_sim");
+  std::vector<std::string> sim_args{kBin, "run", kParabola, "--domain", std::to_string(sim_domain), "--no-progress",
+                                    "--record", sim_dir.string()};
+  sim_args.insert(sim_args.end(), sim_extra.begin(), sim_extra.end());
+  Process sim(sim_args);
   ASSERT_EQ(sim.wait_exit(60000), 0) << sim.err();
   const auto ref = read_csv(sim_dir / "icasbot.reference_pose.csv");
   const auto sim_pose = read_csv(sim_dir / "icasbot.estimated_pose.csv");
@@ -545,19 +552,23 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
   double diff = 0, e_hw = 0, late_ms = 1e9, lc_worst = 0;
   std::string log;
   for (int attempt = 1; attempt <= 3; ++attempt) {
-    Emulator emu({"--fifo", "--model", "icasbot", "--robot", kRobot, "--seed", "3"});
+    std::vector<std::string> emu_args{"--fifo", "--model", "icasbot", "--robot", kRobot, "--seed", "3"};
+    emu_args.insert(emu_args.end(), emu_extra.begin(), emu_extra.end());
+    Emulator emu(emu_args);
     ASSERT_FALSE(emu.path.empty()) << emu.proc.err();
-    const fs::path hw_dir = out_dir("icasbot_hw");
-    Process hw({kBin, "run", kParabola, "--variant", "hw", "--fifo", "--domain", "171", "--no-progress", "--record",
-                hw_dir.string(), "--set", "board.device=" + emu.path, "--set",
-                "driver.feedback_timeout=2s", "--record-topic", "/icasbot/estimated_pose", "--record-topic",
-                "/icasbot/reference_pose", "--record-topic", "/icasbot/sensors", "--record-topic", "/icasbot/pwm"});
+    const fs::path hw_dir = out_dir(tag + "_hw");
+    std::vector<std::string> hw_args{kBin, "run", kParabola, "--variant", "hw", "--fifo", "--domain",
+                                     std::to_string(hw_domain), "--no-progress", "--record", hw_dir.string(), "--set",
+                                     "board.device=" + emu.path, "--set", "driver.feedback_timeout=2s", "--record-topic",
+                                     "/icasbot/estimated_pose", "--record-topic", "/icasbot/reference_pose",
+                                     "--record-topic", "/icasbot/sensors", "--record-topic", "/icasbot/pwm"};
+    Process hw(hw_args);  // the rig is the emulator's: sim_extra (plant options) is not for this run
     const int rc = hw.wait_exit(60000);
     if (fifo_refused(hw, emu.proc)) GTEST_SKIP() << "SCHED_FIFO was refused: this test needs it (run as root or with CAP_SYS_NICE)";
     emu.proc.signal(SIGTERM);
     ASSERT_EQ(emu.proc.wait_exit(10000), 0);
     if (stalled(hw)) {
-      std::printf("icasbot attempt %d: stalled past the freshness bound (exit %d)\n", attempt, rc);
+      std::printf("%s attempt %d: stalled past the freshness bound (exit %d)\n", tag.c_str(), attempt, rc);
       continue;
     }
     ASSERT_EQ(rc, 0) << hw.err() << emu.proc.err();
@@ -576,9 +587,9 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
     // The host reads the line once per 10 ms tick, so arrival gaps start at 10 ms here.
     const double late =
         std::max({max_jitter_ms_at(hw.err(), "100"), longest_stall_ms(hw.err()), gaps.first, gaps.second - 10.0});
-    std::printf("icasbot attempt %d: max |p_hw - p_sim| = %.3f cm; max tracking error sim %.3f cm, hw %.3f cm; "
+    std::printf("%s attempt %d: max |p_hw - p_sim| = %.3f cm; max tracking error sim %.3f cm, hw %.3f cm; "
                 "mean tensions within %.4f N; worst stall %.1f ms (ticks %.1f, FEEDBACK board clock %.1f, arrival %.1f)\n",
-                attempt, d, e_sim, e, lc, late, max_jitter_ms_at(hw.err(), "100"), gaps.first, gaps.second);
+                tag.c_str(), attempt, d, e_sim, e, lc, late, max_jitter_ms_at(hw.err(), "100"), gaps.first, gaps.second);
     if (late < late_ms) {
       late_ms = late;
       diff = d;
@@ -602,6 +613,24 @@ TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
     GTEST_SKIP() << "every attempt was starved (best: " << late_ms
                  << " ms late): the strict bounds cannot be judged on this machine now";
   }
+}
+
+TEST(Hil, IcasbotParabolaOnTheEmulatedRigTracksLikeTheLockstepSimulation) {
+  icasbot_rig_against_simulation("icasbot", {}, {}, 170, 171);
+}
+
+// The same with the physical drum motors (issue 18): the simulation's variant `physical` and
+// `board-emu --motor-model physical`, so the emulated rig is the same geared DC motors.
+TEST(Hil, IcasbotParabolaOnThePhysicalMotorsOfTheEmulatedRig) {
+  icasbot_rig_against_simulation("icasbot_physical", {"--variant", "physical"}, {"--motor-model", "physical"}, 177, 178);
+}
+
+// --motor-model is the six-cable rig's (its robot file holds the physical rows): with another
+// model it is a usage error, before any pseudo-terminal is made.
+TEST(Hil, MotorModelIsForTheIcasbotRigOnly) {
+  Process p({kBin, "board-emu", "--model", "dc_motor", "--motor-model", "physical"});
+  EXPECT_EQ(p.wait_exit(10000), 2);
+  EXPECT_NE(p.err().find("--motor-model is for --model icasbot only"), std::string::npos) << p.err();
 }
 
 // `servoflow jog` on a six-drum board: +15 % on channel 3 winds drum 3 and nothing else; -15 %

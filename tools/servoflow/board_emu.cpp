@@ -208,6 +208,7 @@ IcasbotConfig read_icasbot(const BoardEmuOptions& o) {
                      "load_cell_offset: ${load_cells.offset}\nload_cell_scale: ${load_cells.scale}\n";
   for (const auto& [key, value] : robot_file_plant_params())
     yaml += key + ": " + (key == "counts_per_rev" && o.counts_per_rev_given ? std::to_string(o.counts_per_rev) : value) + "\n";
+  if (!o.motor_model.empty()) yaml += "motor_model: " + o.motor_model + "\n";
   bind_params_from_yaml(schema, yaml, o.robot, "board-emu --model icasbot");
   IcasbotConfig c;
   c.plant = binding.build();
@@ -552,6 +553,10 @@ CLI::App* add_board_emu_command(CLI::App& app, BoardEmuOptions& o) {
   c->add_option("--robot", o.robot, "icasbot: the robot file (geometry, platform, motors, encoders, load_cells), "
                                     "read as plant.cable_robot reads it, e.g. graphs/icasbot/robot.yaml")
       ->check(CLI::ExistingFile);
+  c->add_option("--motor-model", o.motor_model, "icasbot: the drum motors as plant.cable_robot's motor_model: "
+                                                "table_inverse (Table 3 inverted) | physical (geared DC motors, "
+                                                "drum_motors_physical of --robot)")
+      ->check(CLI::IsMember({"table_inverse", "physical"}));
   c->add_option("--substep", o.substep, "icasbot: largest integration step of the rig, s (parabola.yaml's plant: 0.5 ms)")
       ->check(CLI::Range(1e-6, 0.01));
   c->add_option("--baud", o.baud, "line rate: paces both directions (8N1) and bounds the FEEDBACK rate")
@@ -607,8 +612,9 @@ int run_board_emu(const BoardEmuOptions& options) {
       return kExitUsage;
     }
     o.motors = 6;
-  } else if (!o.robot.empty()) {
-    std::fprintf(stderr, "board-emu: --robot is for --model icasbot only (got --model %s)\n", o.model.c_str());
+  } else if (!o.robot.empty() || !o.motor_model.empty()) {
+    std::fprintf(stderr, "board-emu: --%s is for --model icasbot only (got --model %s)\n",
+                 o.robot.empty() ? "motor-model" : "robot", o.model.c_str());
     return kExitUsage;
   }
   for (int ch : o.jam)

@@ -14,6 +14,7 @@ struct BoardEmuOptions {
   int motors = 1;
   std::string model = "dc_motor";  // dc_motor | drum | icasbot
   std::string robot;               // icasbot: the robot file (graphs/icasbot/robot.yaml)
+  std::string motor_model;         // icasbot: table_inverse | physical ("" = the plant's default)
   double substep = 5.0e-4;         // icasbot: largest integration step, s (parabola.yaml's plant)
   bool motors_given = false, counts_per_rev_given = false, lc_scale_given = false, lc_offset_given = false;
   int baud = 1000000;
