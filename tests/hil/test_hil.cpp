@@ -813,13 +813,19 @@ TEST(Hil, ReplayOfABoardRecordingReproducesTheControllerUpToASkippedTick) {
                 "--record", alt.string(), "--no-progress"});
   ASSERT_EQ(swap.wait_exit(30000), 0) << swap.err();
   const auto recorded = read_csv(rec / "motor.estimate.csv"), swapped = read_csv(alt / "motor.estimate_alt.csv");
-  ASSERT_EQ(swapped.rows.size(), recorded.rows.size());
+  // The replay runs every tick; a tick the realtime loop skipped is in the replay only. So every
+  // recorded sample has its replayed one at the same stamp, and maybe a few more are replayed.
+  ASSERT_GE(swapped.rows.size(), recorded.rows.size());
   const int p = recorded.column("position.0");
   ASSERT_EQ(swapped.column("position.0"), p);
+  std::map<long long, std::size_t> at;
+  for (std::size_t i = 0; i < swapped.rows.size(); ++i) at[std::llround(swapped.rows[i][0] * 1e9)] = i;
   std::size_t moved = 0;
   for (std::size_t i = 0; i < recorded.rows.size(); ++i) {
-    ASSERT_EQ(swapped.rows[i][0], recorded.rows[i][0]) << "row " << i;  // stamps
-    EXPECT_EQ(swapped.rows[i][static_cast<std::size_t>(p)], recorded.rows[i][static_cast<std::size_t>(p)]) << "row " << i;
+    auto it = at.find(std::llround(recorded.rows[i][0] * 1e9));
+    ASSERT_NE(it, at.end()) << "recorded row " << i << " has no replayed sample at its stamp";
+    EXPECT_EQ(swapped.rows[it->second][static_cast<std::size_t>(p)], recorded.rows[i][static_cast<std::size_t>(p)])
+        << "row " << i;
     moved += recorded.rows[i][static_cast<std::size_t>(p)] != 0 ? 1 : 0;
   }
   EXPECT_GT(moved, recorded.rows.size() / 2);  // the motor moved: the positions compared are not all 0
