@@ -377,7 +377,13 @@ TEST_P(StoppedHwRunner, ZeroAtOnceAfterTheStopAndTheWatchdogTripIsReported) {
   EXPECT_LE(emu.stat("max_duty"), std::round(max_abs(duty) * 10000) + 0.5);
   std::printf("stop %.1f s: board max duty %.0f, host recorded max %.4f; the watchdog zeroed it after holding %.3f ms\n",
               stop, emu.stat("max_duty"), max_abs(duty), emu.stat("last_hold_ms"));
-  EXPECT_EQ(emu.stats()["last_zero_by"], "watchdog");
+  // What zeroed the board last: the watchdog, unless the write of the tick the stop interrupted
+  // reached the board after the resume (seen once in five loaded full-suite runs: held 0.14 ms,
+  // then the loop-gap rule's zero). That stale duty is one the host recorded (checked above) and
+  // lasts less than a control tick; docs/safety.md states this race.
+  const std::string zeroed_by = emu.stats()["last_zero_by"];
+  if (zeroed_by == "command") EXPECT_LT(emu.stat("last_hold_ms"), 1.0) << "a stale command was held for a tick or more";
+  else EXPECT_EQ(zeroed_by, "watchdog");
   EXPECT_LE(emu.stat("last_hold_ms"), 100.0);
 }
 
