@@ -128,7 +128,8 @@ TEST(FoxgloveBridge, ForwardsTheRunsSamplesToFoxglovesClient) {
     EXPECT_EQ(u64(msg["timestamp"]), static_cast<std::uint64_t>(stamp));
     auto it = row_at[topic].find(stamp);
     ASSERT_NE(it, row_at[topic].end()) << "no recorded sample with this stamp";
-    EXPECT_EQ(u64(v["seq"]), it->second + 1) << "the recording holds every sample: seq k is row k";
+    ASSERT_EQ(rec.at(topic).seq.size(), rec.at(topic).rows());
+    EXPECT_EQ(u64(v["seq"]), rec.at(topic).seq[it->second]) << "the sample's sequence number as recorded";
     const MessageType type = topic == "/motor/voltage" ? MessageType::actuator_command : MessageType::joint_state;
     const std::vector<double> values = flatten(type, v);
     const TopicRecording& r = rec.at(topic);
