@@ -180,8 +180,20 @@ std::string topic_from_file_name(const std::string& file_name) {
 
 namespace {
 
-// A folder recorded with --format mcap holds run.mcap instead of one CSV per topic.
-fs::path mcap_file_in(const std::string& dir) { return fs::path(dir) / mcap_recording_file(); }
+// A folder recorded with --format mcap holds run.mcap; any other folder holding exactly one .mcap
+// is read the same way, as compare and replay read it (open_recording). "" if neither.
+fs::path mcap_file_in(const std::string& dir) {
+  const fs::path run = fs::path(dir) / mcap_recording_file();
+  if (fs::is_regular_file(run)) return run;
+  std::error_code ec;
+  fs::path only;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file() || e.path().extension() != ".mcap") continue;
+    if (!only.empty()) return {};
+    only = e.path();
+  }
+  return only;
+}
 
 std::vector<std::string> csv_topics(const std::string& dir) {
   std::vector<std::string> out;
@@ -196,8 +208,8 @@ std::vector<std::string> csv_topics(const std::string& dir) {
 
 std::vector<std::string> recorded_topics(const std::string& dir) {
   std::vector<std::string> out = csv_topics(dir);
-  if (fs::is_regular_file(mcap_file_in(dir))) {
-    for (auto& t : McapReader(mcap_file_in(dir).string()).topics())
+  if (const fs::path mcap = mcap_file_in(dir); !mcap.empty()) {
+    for (auto& t : McapReader(mcap.string()).topics())
       if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(std::move(t));
   }
   std::sort(out.begin(), out.end());
@@ -208,12 +220,10 @@ TopicRecording read_topic(const std::string& dir, const std::string& topic) {
   fs::path file = fs::path(dir) / topic_file_name(topic);
   if (fs::exists(file)) return TopicRecording::read(file.string(), topic);
   const fs::path mcap = mcap_file_in(dir);
-  if (fs::is_regular_file(mcap)) {
-    return McapReader(mcap.string()).read_topic(topic);  // names the recorded topics if this one is not
-  }
+  if (!mcap.empty()) return McapReader(mcap.string()).read_topic(topic);  // names the recorded topics if absent
   if (!fs::is_directory(dir)) throw RecordingError("no recording folder " + dir);
-  throw RecordingError(dir + ": topic " + topic + " was not recorded (no " + file.filename().string() + " and no " +
-                       mcap_recording_file() + "); " + valid_list(topic, recorded_topics(dir)));
+  throw RecordingError(dir + ": topic " + topic + " was not recorded (no " + file.filename().string() +
+                       " and no .mcap); " + valid_list(topic, recorded_topics(dir)));
 }
 
 ErrorSeries tracking_error(const TopicRecording& measured, const std::string& measured_field,

@@ -167,6 +167,19 @@ TEST_F(McapRecording, ReplaysThroughTheGraphAsTheRunItself) {
   fs::remove_all(out);
 }
 
+// A folder holding one .mcap of another name (a file from elsewhere, renamed) reads the same; two
+// .mcap files and no run.mcap are not guessed between.
+TEST_F(McapRecording, AFolderWithOneMcapOfAnyNameReadsTheSame) {
+  const fs::path dir = output_dir("renamed_mcap_" + std::to_string(getpid()));
+  fs::copy_file(fs::path(mcap_) / "run.mcap", dir / "lab_day3.mcap");
+  EXPECT_EQ(recorded_topics(dir.string()), recorded_topics(mcap_));
+  EXPECT_EQ(read_topic(dir.string(), "/motor/voltage").values, read_topic(mcap_, "/motor/voltage").values);
+  fs::copy_file(fs::path(mcap_) / "run.mcap", dir / "other.mcap");
+  EXPECT_TRUE(recorded_topics(dir.string()).empty());
+  EXPECT_THROW(read_topic(dir.string(), "/motor/voltage"), RecordingError);
+  fs::remove_all(dir);
+}
+
 // The CLI's readers take the folder as they take a CSV one (plot here; experiment metrics, fit and
 // tune go through the same read_topic).
 TEST_F(McapRecording, PlotReadsTheMcapFolder) {
